@@ -1,0 +1,6 @@
+# apps: the flapbody command. One file per subcommand (apps/cmd_*.cpp).
+file(GLOB FLAPBODY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(flapbody ${FLAPBODY_APP_SOURCES})
+target_link_libraries(flapbody PRIVATE flapbody_plugin flapbody_averaging_core
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS flapbody RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,65 @@
+#include "apps/app_common.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "plugin/model_description.h"
+
+namespace flapbody::app {
+
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(std::ostream&)>& write) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  try {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot be written (cannot create " + tmp + ")");
+    out.precision(17);
+    write(out);
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+    out.close();
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error(path + ": cannot be written (rename from " + tmp + " failed)");
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+void Progress::update(double done, double total) {
+  const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;
+  if (pct == last_percent_) return;
+  last_percent_ = pct;
+  if (::isatty(STDERR_FILENO))
+    std::cerr << "\r" << what_ << ": " << pct << " %" << std::flush;
+  else if (pct % 10 == 0)
+    std::cerr << what_ << ": " << pct << " %\n";
+}
+
+void Progress::finish() {
+  if (::isatty(STDERR_FILENO) && last_percent_ >= 0) std::cerr << "\n";
+}
+
+FlapModel loadModel(const std::string& path, const BuildOptions& options) {
+  return FlapModel::build(readModelFile(path), options);
+}
+
+bool parseAmplitude(const std::string& text, double& value) {
+  if (text == "eq19") return true;
+  try {
+    size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--U: '" + text + "' is neither a number (N m per wing) nor 'eq19'");
+  }
+  return false;
+}
+
+}  // namespace flapbody::app

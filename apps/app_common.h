@@ -1,0 +1,46 @@
+#pragma once
+// Shared pieces of the flapbody subcommands: atomic output files (write to a temporary
+// name, rename on success, so that a failure never leaves a partial file), JSON printing,
+// progress on stderr, and loading a model with the options every command shares.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+#include "plugin/flap_model.h"
+
+namespace flapbody::app {
+
+/// Writes `path` through `write`: into a temporary file beside it, renamed over `path`
+/// only when `write` returned normally; the temporary is removed on any failure.
+/// Throws std::runtime_error naming the path if it cannot be written.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// Prints JSON to stdout (2-space indent, full double precision).
+void printJson(const nlohmann::json& j);
+
+/// A progress line on stderr, rewritten in place when stderr is a terminal.
+class Progress {
+public:
+  explicit Progress(std::string what) : what_(std::move(what)) {}
+  void update(double done, double total);
+  void finish();
+
+private:
+  std::string what_;
+  int last_percent_ = -1;
+};
+
+/// Reads and builds a model; ModelError propagates (main turns it into exit status 1).
+FlapModel loadModel(const std::string& path, const BuildOptions& options = {});
+
+/// Parses "eq19" or a number for --U (per wing). Returns true for eq19.
+bool parseAmplitude(const std::string& text, double& value);
+
+/// Sub-command registration (one file each).
+void registerGenerate(CLI::App& app);
+void registerInfo(CLI::App& app);
+void registerSimulate(CLI::App& app);
+
+}  // namespace flapbody::app

@@ -1,0 +1,184 @@
+// flapbody simulate MODEL --cycles N [--U VALUE|eq19] [--init harmonic|rest] [--fix JOINT...]
+//   [--accuracy A] [--out traj.csv] [--json]: Simbody integration with the stroke-reversal
+// events, a CSV time history and the cycle summary (plugin/simulation.h).
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "apps/app_common.h"
+#include "plugin/hover_figures.h"
+#include "plugin/simulation.h"
+
+namespace flapbody::app {
+
+namespace {
+
+struct SimulateOptions {
+  std::string model;
+  double cycles = 0;
+  std::string amplitude;
+  std::string init = "harmonic";
+  std::vector<std::string> fix;
+  double accuracy = 1e-6;
+  int samples = 200;
+  std::string out;
+  bool json = false;
+};
+
+void writeCsv(std::ostream& out, const SimulationResult& r) {
+  out << "time";
+  for (const auto& n : r.state_names) out << "," << n;
+  for (const auto& w : r.wing_names) out << ",eta_" << w;
+  out << ",tau";
+  for (const auto& w : r.wing_names)
+    out << ",Fx_" << w << ",Fy_" << w << ",Fz_" << w << ",lift_" << w << ",drag_" << w
+        << ",normal_" << w << ",cop_" << w << ",flap_moment_" << w;
+  out << "\n";
+  for (const auto& s : r.samples) {
+    out << s.time;
+    for (double v : s.x) out << "," << v;
+    for (double e : s.eta) out << "," << e;
+    out << "," << s.tau;
+    for (const auto& l : s.loads)
+      out << "," << l.force_in_ground[0] << "," << l.force_in_ground[1] << ","
+          << l.force_in_ground[2] << "," << l.lift << "," << l.drag << "," << l.normal << ","
+          << l.center_of_pressure << "," << l.flap_moment;
+    out << "\n";
+  }
+}
+
+nlohmann::json cycleJson(const CycleSummary& c) {
+  nlohmann::json j;
+  j["cycle"] = c.cycle;
+  j["mean_vertical_force"] = c.mean_vertical_force;
+  j["weight"] = c.weight;
+  j["climb"] = c.climb;
+  j["wings"] = nlohmann::json::array();
+  for (const auto& w : c.wings)
+    j["wings"].push_back({{"name", w.name},
+                          {"amplitude_deg", w.amplitude * 180 / M_PI},
+                          {"mean_deg", w.mean * 180 / M_PI},
+                          {"mean_lift", w.mean_lift},
+                          {"mean_flap_moment", w.mean_flap_moment}});
+  return j;
+}
+
+void run(const SimulateOptions& o) {
+  if (!(o.cycles > 0)) throw std::invalid_argument("--cycles must be > 0 (got " + std::to_string(o.cycles) + ")");
+  if (o.init != "harmonic" && o.init != "rest")
+    throw std::invalid_argument("--init must be 'harmonic' or 'rest' (got '" + o.init + "')");
+  BuildOptions bo;
+  bo.fixed_joints = o.fix;
+  double U = 0;
+  bool eq19 = false;
+  if (!o.amplitude.empty()) {
+    eq19 = parseAmplitude(o.amplitude, U);
+    if (!eq19) bo.amplitude = U;
+  }
+  FlapModel model = loadModel(o.model, bo);
+  if (model.getActuated().empty())
+    throw std::invalid_argument(o.model + ": the model has no actuated joint (<flapbody:stroke actuated=...>)");
+  const HoverFigures h = calcHoverFigures(model);
+  if (eq19) {
+    if (!h.available || !(h.U_trim_eq19 > 0))
+      throw std::invalid_argument(o.model + ": --U eq19 needs wings with lift (k_L > 0)");
+    bo.amplitude = h.U_trim_eq19;
+    model = loadModel(o.model, bo);
+  }
+  const SimTK::State s0 = makeInitialState(
+      model, o.init == "rest" ? InitialCondition::Rest : InitialCondition::Harmonic);
+  SimulationOptions so;
+  so.cycles = o.cycles;
+  so.accuracy = o.accuracy;
+  so.samples_per_cycle = o.samples;
+  Progress progress("simulate");
+  so.progress = [&](double t, double t_end) { progress.update(t, t_end); };
+  const auto t_start = std::chrono::steady_clock::now();
+  const SimulationResult r = simulate(model, s0, so);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  progress.finish();
+  std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
+            << std::setprecision(3) << wall << " s wall time\n";
+  if (!o.out.empty()) writeFileAtomically(o.out, [&](std::ostream& out) { writeCsv(out, r); });
+
+  const double U_used = model.getInput(model.getDefaultState()).amplitude;
+  const CycleSummary* last = r.cycles.empty() ? nullptr : &r.cycles.back();
+  nlohmann::json j;
+  j["model"] = o.model;
+  j["U"] = U_used;
+  j["U_total"] = U_used * model.getActuated().size();
+  if (h.available) j["U_trim_eq19"] = h.U_trim_eq19;
+  j["cycles"] = o.cycles;
+  j["period"] = r.period;
+  j["accuracy"] = o.accuracy;
+  j["init"] = o.init;
+  j["fixed"] = o.fix;
+  j["state"] = r.state_names;
+  j["reversals"] = r.reversals;
+  j["steps"] = r.steps_taken;
+  if (h.available) j["predicted_flap_amplitude_deg"] = h.flap_amplitude * 180 / M_PI;
+  if (last) {
+    j["last_cycle"] = cycleJson(*last);
+    j["mean_vertical_force"] = last->mean_vertical_force;
+    j["weight"] = last->weight;
+    j["lift_to_weight"] = last->mean_vertical_force / last->weight;
+    j["climb_per_cycle"] = last->climb;
+    j["flap_amplitude_deg"] = last->wings.empty() ? 0.0 : last->wings[0].amplitude * 180 / M_PI;
+    j["flap_mean_deg"] = last->wings.empty() ? 0.0 : last->wings[0].mean * 180 / M_PI;
+  }
+  j["per_cycle"] = nlohmann::json::array();
+  for (const auto& c : r.cycles) j["per_cycle"].push_back(cycleJson(c));
+  if (!o.out.empty()) j["out"] = o.out;
+  if (o.json) {
+    printJson(j);
+    return;
+  }
+  std::ostringstream out;
+  out << std::setprecision(5);
+  out << "simulated " << o.cycles << " cycles of " << o.model << " (T = " << r.period * 1e3
+      << " ms, accuracy " << o.accuracy << ", init " << o.init;
+  if (!o.fix.empty()) {
+    out << ", fixed:";
+    for (const auto& f : o.fix) out << " " << f;
+  }
+  out << ")\n";
+  out << "input U = " << U_used << " N m per wing";
+  if (h.available) out << " (eq. 19: " << h.U_trim_eq19 << ")";
+  out << "\n";
+  if (last) {
+    out << "last cycle (" << last->cycle + 1 << "):\n";
+    for (const auto& w : last->wings)
+      out << "  wing " << w.name << ": flapping amplitude " << w.amplitude * 180 / M_PI
+          << " deg about a mean of " << w.mean * 180 / M_PI << " deg; mean lift " << w.mean_lift
+          << " N; mean aerodynamic flap moment " << w.mean_flap_moment << " N m\n";
+    if (h.available)
+      out << "  predicted amplitude (eq. 19, sqrt(2g/k_L)/omega): " << h.flap_amplitude * 180 / M_PI << " deg\n";
+    out << "  cycle-mean vertical aerodynamic force " << last->mean_vertical_force << " N, weight m_v g "
+        << last->weight << " N (ratio " << last->mean_vertical_force / last->weight << ")\n";
+    out << "  net climb per cycle " << last->climb * 1e3 << " mm\n";
+  }
+  out << "stroke reversals: " << r.reversals << " (" << r.reversals / o.cycles << " per cycle, all wings)\n";
+  if (!o.out.empty()) out << "time history: " << o.out << "\n";
+  std::cout << out.str();
+}
+
+}  // namespace
+
+void registerSimulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand("simulate", "Simulate flapping flight with quasi-steady aerodynamics");
+  sub->add_option("MODEL", o->model, "model file (URDF + flapbody extension)")->required();
+  sub->add_option("--cycles", o->cycles, "duration in wingbeats")->required();
+  sub->add_option("--U", o->amplitude, "input amplitude per wing [N m], or 'eq19' (the trim law)");
+  sub->add_option("--init", o->init, "initial condition: harmonic (symmetric flap) or rest");
+  sub->add_option("--fix", o->fix, "joints held at q = 0 (e.g. heave body_pitch: tethered)");
+  sub->add_option("--accuracy", o->accuracy, "integrator accuracy (default 1e-6)");
+  sub->add_option("--samples-per-cycle", o->samples, "output samples per wingbeat (default 200)");
+  sub->add_option("--out", o->out, "CSV time history");
+  sub->add_flag("--json", o->json, "print the summary as JSON");
+  sub->callback([o] { run(*o); });
+}
+
+}  // namespace flapbody::app

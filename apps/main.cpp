@@ -1,0 +1,22 @@
+// flapbody: flight dynamics of flapping wings (Hassan & Taha, Part II) on Simbody.
+#include <iostream>
+
+#include "apps/app_common.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"flapbody: flight dynamics of flapping wings on Simbody (trim, stability)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "flapbody 0.1.0");
+  flapbody::app::registerGenerate(app);
+  flapbody::app::registerInfo(app);
+  flapbody::app::registerSimulate(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "flapbody: error: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

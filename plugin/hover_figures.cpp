@@ -1,0 +1,64 @@
+#include "plugin/hover_figures.h"
+
+#include <cmath>
+
+namespace flapbody {
+
+HoverFigures calcHoverFigures(const FlapModel& model) {
+  HoverFigures h;
+  const auto& d = model.getDescription();
+  h.num_wings = model.getNumWings();
+  h.num_actuated = static_cast<int>(model.getActuated().size());
+  if (!d.stroke || h.num_wings == 0) return h;
+  h.available = true;
+  h.alpha_m = d.stroke->alpha_m;
+  h.omega = d.stroke->getOmega();
+  h.gravity = model.getGravity();
+  h.air_density = model.getAirDensity();
+  h.m_v = model.getTotalMass();
+
+  SimTK::State s = model.getDefaultState();
+  for (int w = 0; w < h.num_wings; ++w) model.setStrokeSign(s, w, +1);
+  model.getSystem().realize(s, SimTK::Stage::Position);
+  SimTK::Matrix M;
+  model.getMatter().calcM(s, M);
+
+  const double sa = std::sin(h.alpha_m), ca = std::cos(h.alpha_m);
+  double lift_sum = 0;  // sum_w C_La,w * I_21 of one wing
+  for (int w = 0; w < h.num_wings; ++w) {
+    const WingInfo& wing = model.getWing(w);
+    const BetaPlanform& p = *wing.planform;
+    // BetaPlanform gives both-wing moments of its own planform; one wing is half.
+    h.I_11 += 0.5 * p.calcChordMoment(1, 1);
+    h.I_21 += 0.5 * p.calcChordMoment(2, 1);
+    h.I_31 += 0.5 * p.calcChordMoment(3, 1);
+    h.I_12 += 0.5 * p.calcChordMoment(1, 2);
+    h.I_22 += 0.5 * p.calcChordMoment(2, 2);
+    h.I_13 += 0.5 * p.calcChordMoment(1, 3);
+    lift_sum += wing.lift_slope * 0.5 * p.calcChordMoment(2, 1);
+    if (w == 0) {
+      h.lift_slope = wing.lift_slope;
+      h.aspect_ratio = p.getAspectRatio();
+    }
+    h.I_F += M(wing.flap_u, wing.flap_u);
+    const double m_areal = wing.mass / p.getArea();
+    const double x0 = wing.description->pitch_axis;
+    const double Ix = m_areal * 0.5 * p.calcChordMoment(2, 1);
+    const double Iy = m_areal * (std::pow(x0, 3) + std::pow(1 - x0, 3)) / 3.0 * 0.5 *
+                      p.calcChordMoment(0, 3);
+    h.I_x += Ix;
+    h.I_y += Iy;
+  }
+  h.I_F_lumped = h.I_x * sa * sa + (h.I_x + h.I_y) * ca * ca;
+  // lift_sum = sum over wings of C_La I_21(one wing) = C_La I_21 (both) for equal wings.
+  h.k_L = h.air_density * lift_sum * sa * ca / (2 * h.m_v);
+  if (h.k_L > 0) {
+    h.flap_rate_amplitude = std::sqrt(2 * h.gravity / h.k_L);
+    h.flap_amplitude = h.flap_rate_amplitude / h.omega;
+    h.U_trim_eq19_total = h.I_F * h.omega * h.flap_rate_amplitude;
+    h.U_trim_eq19 = h.num_actuated > 0 ? h.U_trim_eq19_total / h.num_actuated : 0;
+  }
+  return h;
+}
+
+}  // namespace flapbody

@@ -1,0 +1,45 @@
+#pragma once
+// The hover figures of a model in the paper's lumped quantities (Part II, Section IV.A and
+// Appendix A): chord moments I_kl of both wings, the lift slope C_La, the flapping inertia
+// I_F, the vehicle mass m_v, k_L and the first-order-averaging trim law (eq. 19)
+//   U_trim = sqrt(2 g I_F^2 omega^2 / k_L),  k_L = rho C_La I_21 sin(alpha_m) cos(alpha_m) / (2 m_v)
+// (U_trim is the total over both wings; per actuated joint it is divided by their number),
+// and the flapping-rate amplitude it produces, sqrt(2 g / k_L).
+//
+// I_F is taken from the built model itself: the diagonal of the mass matrix at the flap
+// mobility (the inertia of everything outboard of the flap joint about its axis) at phi = 0
+// and eta = alpha_m, summed over the wings. The lumped plate figures of MODEL.md
+// (I_x = m' I_21, I_y = m' (x0^3 + (1-x0)^3)/3 I_03, I_F = I_x sin^2 + I_z cos^2) are
+// reported beside it; for a generated model the two agree to rounding.
+#include <string>
+#include <vector>
+
+#include "plugin/flap_model.h"
+
+namespace flapbody {
+
+struct HoverFigures {
+  bool available = false;     ///< false: the model has no wings or no stroke
+  int num_wings = 0;
+  double I_11 = 0, I_21 = 0, I_31 = 0;  ///< both wings [m^3], [m^4], [m^5]
+  double I_12 = 0, I_22 = 0, I_13 = 0;  ///< both wings
+  double lift_slope = 0;      ///< C_La of the first wing [1/rad]
+  double aspect_ratio = 0;    ///< of the first wing
+  double I_F = 0;             ///< flapping inertia from the model, all wings [kg m^2]
+  double I_x = 0, I_y = 0, I_F_lumped = 0;  ///< the paper's lumped plate quantities, all wings
+  double m_v = 0;             ///< vehicle mass [kg]
+  double alpha_m = 0;         ///< [rad]
+  double omega = 0;           ///< [rad/s]
+  double gravity = 0, air_density = 0;
+  double k_L = 0;             ///< [1/rad^2]
+  double flap_rate_amplitude = 0;  ///< sqrt(2 g / k_L) [rad/s]
+  double flap_amplitude = 0;  ///< flap_rate_amplitude / omega [rad]
+  double U_trim_eq19_total = 0;    ///< [N m], all actuated joints together (paper's U)
+  double U_trim_eq19 = 0;          ///< per actuated joint [N m]
+  int num_actuated = 0;
+};
+
+/// Computes the figures (cost: one mass matrix).
+HoverFigures calcHoverFigures(const FlapModel& model);
+
+}  // namespace flapbody

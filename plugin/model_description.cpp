@@ -1,0 +1,410 @@
+#include "plugin/model_description.h"
+
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "plugin/model_error.h"
+
+namespace flapbody {
+
+const char* toString(JointType type) {
+  switch (type) {
+    case JointType::Fixed: return "fixed";
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Planar: return "planar";
+    case JointType::Floating: return "floating";
+  }
+  return "unknown";
+}
+
+double StrokeDescription::getOmega() const { return 2.0 * M_PI * frequency; }
+
+const LinkDescription* ModelDescription::findLink(const std::string& n) const {
+  for (const auto& l : links)
+    if (l.name == n) return &l;
+  return nullptr;
+}
+const JointDescription* ModelDescription::findJoint(const std::string& n) const {
+  for (const auto& j : joints)
+    if (j.name == n) return &j;
+  return nullptr;
+}
+const JointDescription* ModelDescription::findJointByChild(const std::string& link) const {
+  for (const auto& j : joints)
+    if (j.child == link) return &j;
+  return nullptr;
+}
+
+std::string checkInertiaPhysical(const std::array<double, 6>& I) {
+  // Tolerance relative to the tensor's own scale: insect inertias are 1e-7 kg m^2 and
+  // below, so Simbody's absolute slop (~1.5e-8) would accept anything (SIMBODY_ON_DEBIAN 14).
+  constexpr double kRelTol = 1e-9;
+  for (double v : I)
+    if (!std::isfinite(v)) return "inertia has a non-finite entry";
+  Eigen::Matrix3d m;
+  m << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
+  const double trace = I[0] + I[1] + I[2];
+  const double scale = std::max(std::abs(trace), m.cwiseAbs().maxCoeff());
+  if (scale == 0) return "";
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d e = es.eigenvalues();  // ascending
+  std::ostringstream why;
+  why.precision(6);
+  if (e(0) < -kRelTol * scale) {
+    why << "inertia tensor is not positive semi-definite (principal moments " << e(0) << ", "
+        << e(1) << ", " << e(2) << " kg m^2)";
+    return why.str();
+  }
+  if (e(0) + e(1) < e(2) - kRelTol * scale) {
+    why << "principal moments " << e(0) << ", " << e(1) << ", " << e(2)
+        << " kg m^2 violate the triangle inequality I1 + I2 >= I3";
+    return why.str();
+  }
+  return "";
+}
+
+namespace {
+
+PoseDescription toPose(const urdf::Pose& p) {
+  PoseDescription d;
+  d.xyz = {p.position.x, p.position.y, p.position.z};
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  d.quaternion_wxyz = {w, x, y, z};
+  return d;
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+/// Reads the flapbody extension elements with error messages naming element + attribute.
+class ExtensionReader {
+public:
+  ExtensionReader(const std::string& file, const tinyxml2::XMLElement* e, std::string label)
+      : file_(file), e_(e), label_(std::move(label)) {}
+
+  bool has(const char* attr) const { return e_->Attribute(attr) != nullptr; }
+
+  [[noreturn]] void fail(const char* attr, const std::string& what) const {
+    throw ModelError(file_, label_ + (attr ? std::string(" attribute ") + attr : "") +
+                                " (line " + std::to_string(e_->GetLineNum()) + ")",
+                     what);
+  }
+
+  std::string getString(const char* attr, const char* fallback = nullptr) const {
+    const char* v = e_->Attribute(attr);
+    if (!v) {
+      if (fallback) return fallback;
+      fail(attr, "missing (required)");
+    }
+    return v;
+  }
+
+  double getDouble(const char* attr, std::optional<double> fallback = std::nullopt) const {
+    const char* v = e_->Attribute(attr);
+    if (!v) {
+      if (fallback) return *fallback;
+      fail(attr, "missing (required)");
+    }
+    return parseDouble(attr, v);
+  }
+
+  std::vector<double> getDoubles(const char* attr) const {
+    std::vector<double> out;
+    const char* v = e_->Attribute(attr);
+    if (!v) return out;
+    std::istringstream in(v);
+    std::string tok;
+    while (in >> tok) out.push_back(parseDouble(attr, tok));
+    return out;
+  }
+
+  std::vector<std::string> getWords(const char* attr) const {
+    std::vector<std::string> out;
+    std::istringstream in(getString(attr));
+    std::string tok;
+    while (in >> tok) out.push_back(tok);
+    return out;
+  }
+
+  double parseDouble(const char* attr, const std::string& text) const {
+    try {
+      size_t used = 0;
+      const double d = std::stod(text, &used);
+      if (used != text.size() || !std::isfinite(d)) throw std::invalid_argument("");
+      return d;
+    } catch (const std::exception&) {
+      fail(attr, "value " + quote(text) + " is not a finite number");
+    }
+  }
+
+  double getPositive(const char* attr, std::optional<double> fallback = std::nullopt) const {
+    const double d = getDouble(attr, fallback);
+    if (!(d > 0)) fail(attr, "value " + std::to_string(d) + " must be > 0");
+    return d;
+  }
+
+  double getFraction(const char* attr, double fallback) const {
+    const double d = getDouble(attr, fallback);
+    if (!(d >= 0 && d <= 1)) fail(attr, "value " + std::to_string(d) + " must lie in [0, 1]");
+    return d;
+  }
+
+private:
+  std::string file_;
+  const tinyxml2::XMLElement* e_;
+  std::string label_;
+};
+
+void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
+  int n_env = 0, n_stroke = 0;
+  for (const auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag.rfind("flapbody:", 0) != 0) continue;
+    if (tag == "flapbody:environment") {
+      if (++n_env > 1) throw ModelError(d.file, "<" + tag + ">", "appears more than once");
+      ExtensionReader r(d.file, e, "<flapbody:environment>");
+      d.environment.gravity = r.getDouble("gravity", 9.81);
+      if (d.environment.gravity < 0) r.fail("gravity", "must be >= 0 (it acts along -z)");
+      d.environment.air_density = r.getDouble("air_density", 1.225);
+      if (d.environment.air_density < 0) r.fail("air_density", "must be >= 0");
+      if (r.has("wind")) {
+        auto w = r.getDoubles("wind");
+        if (w.size() != 3) r.fail("wind", "needs three components (m/s, world frame)");
+        d.environment.wind = {w[0], w[1], w[2]};
+      }
+    } else if (tag == "flapbody:stroke") {
+      if (++n_stroke > 1) throw ModelError(d.file, "<" + tag + ">", "appears more than once");
+      ExtensionReader r(d.file, e, "<flapbody:stroke>");
+      StrokeDescription s;
+      s.frequency = r.getPositive("frequency");
+      const double alpha_deg = r.getDouble("alpha_m_deg", 30.0);
+      if (!(alpha_deg >= 0 && alpha_deg <= 90))
+        r.fail("alpha_m_deg", "value " + std::to_string(alpha_deg) + " must lie in [0, 90]");
+      s.alpha_m = alpha_deg * M_PI / 180.0;
+      s.actuated = r.getWords("actuated");
+      if (s.actuated.empty()) r.fail("actuated", "lists no joint");
+      if (r.has("amplitude")) s.amplitude = r.getDouble("amplitude");
+      s.bias = r.getDouble("bias", 0.0);
+      s.harmonics_cos = r.getDoubles("harmonics_cos");
+      s.harmonics_sin = r.getDoubles("harmonics_sin");
+      d.stroke = s;
+    } else if (tag == "flapbody:wing") {
+      const char* nm = e->Attribute("name");
+      const char* ln = e->Attribute("link");
+      const std::string label =
+          std::string("<flapbody:wing name='") + (nm ? nm : (ln ? ln : "?")) + "'>";
+      ExtensionReader r(d.file, e, label);
+      WingDescription w;
+      w.link = r.getString("link");
+      w.name = r.getString("name", w.link.c_str());
+      w.flap_joint = r.getString("flap_joint");
+      const std::string sched = r.getString("schedule", "reversal");
+      if (sched == "reversal")
+        w.schedule = PitchSchedule::Reversal;
+      else if (sched == "free")
+        w.schedule = PitchSchedule::Free;
+      else
+        r.fail("schedule", "value " + quote(sched) + " is not one of 'reversal', 'free'");
+      w.pitch_joint = r.getString("pitch_joint", "");
+      if (w.schedule == PitchSchedule::Reversal && w.pitch_joint.empty())
+        r.fail("pitch_joint", "missing (required by schedule='reversal')");
+      w.length = r.getPositive("length");
+      w.area = r.getPositive("area");
+      w.r1_hat = r.getDouble("r1_hat");
+      w.r2_hat = r.getDouble("r2_hat");
+      if (!(w.r1_hat > 0 && w.r1_hat < 1))
+        r.fail("r1_hat", "value " + std::to_string(w.r1_hat) + " must lie in (0, 1)");
+      if (!(w.r2_hat > w.r1_hat && w.r2_hat < 1))
+        r.fail("r2_hat", "value " + std::to_string(w.r2_hat) + " must satisfy r1_hat (" +
+                             std::to_string(w.r1_hat) + ") < r2_hat < 1");
+      const double bracket = w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
+      if (!(bracket > 0))
+        r.fail("r2_hat", "value " + std::to_string(w.r2_hat) +
+                             " too large for r1_hat: the Beta chord parameters are not positive");
+      w.pitch_axis = r.getFraction("pitch_axis", 0.25);
+      w.velocity_point = r.getFraction("velocity_point", 0.75);
+      w.force_point = r.getFraction("force_point", 0.25);
+      if (r.has("C_La")) {
+        w.lift_slope = r.getPositive("C_La");
+        w.lift_slope_given = true;
+      }
+      const double nodes = r.getDouble("quadrature_nodes", 40.0);
+      if (!(nodes >= 3 && nodes <= 1000 && nodes == std::floor(nodes)))
+        r.fail("quadrature_nodes", "value " + std::to_string(nodes) + " must be an integer in [3, 1000]");
+      w.quadrature_nodes = static_cast<int>(nodes);
+      d.wings.push_back(w);
+    } else {
+      throw ModelError(d.file, "<" + tag + "> (line " + std::to_string(e->GetLineNum()) + ")",
+                       "unknown flapbody extension element (known: flapbody:environment, "
+                       "flapbody:stroke, flapbody:wing)");
+    }
+  }
+}
+
+bool isOneDof(JointType t) {
+  return t == JointType::Revolute || t == JointType::Continuous || t == JointType::Prismatic;
+}
+
+void checkExtensionAgainstTree(ModelDescription& d) {
+  std::set<std::string> names;
+  for (const auto& w : d.wings) {
+    const std::string label = "<flapbody:wing name='" + w.name + "'>";
+    if (!names.insert(w.name).second) throw ModelError(d.file, label, "duplicate wing name");
+    if (!d.findLink(w.link))
+      throw ModelError(d.file, label + " attribute link", "no link named " + quote(w.link));
+    auto check1 = [&](const std::string& jn, const char* attr) {
+      const JointDescription* j = d.findJoint(jn);
+      if (!j) throw ModelError(d.file, label + " attribute " + attr, "no joint named " + quote(jn));
+      if (!isOneDof(j->type))
+        throw ModelError(d.file, label + " attribute " + attr,
+                         "joint " + quote(jn) + " is " + toString(j->type) +
+                             ", not a 1-DOF (revolute, continuous, prismatic) joint");
+    };
+    check1(w.flap_joint, "flap_joint");
+    if (!w.pitch_joint.empty()) check1(w.pitch_joint, "pitch_joint");
+    if (w.schedule == PitchSchedule::Reversal) {
+      const JointDescription* pj = d.findJoint(w.pitch_joint);
+      if (pj->type == JointType::Prismatic)
+        throw ModelError(d.file, label + " attribute pitch_joint",
+                         "joint " + quote(w.pitch_joint) + " is prismatic; wing pitch must rotate");
+    }
+  }
+  if (d.stroke) {
+    for (const auto& a : d.stroke->actuated) {
+      const JointDescription* j = d.findJoint(a);
+      if (!j)
+        throw ModelError(d.file, "<flapbody:stroke> attribute actuated", "no joint named " + quote(a));
+      if (!isOneDof(j->type))
+        throw ModelError(d.file, "<flapbody:stroke> attribute actuated",
+                         "joint " + quote(a) + " is " + toString(j->type) + ", not 1-DOF");
+    }
+  }
+  if (!d.wings.empty() && !d.stroke)
+    throw ModelError(d.file, "<flapbody:stroke>",
+                     "missing: a model with wings needs the stroke (frequency, alpha_m_deg)");
+}
+
+}  // namespace
+
+ModelDescription parseModelString(const std::string& xml, const std::string& file) {
+  ModelDescription d;
+  d.file = file;
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    throw ModelError(file, "XML (line " + std::to_string(doc.ErrorLineNum()) + ")",
+                     std::string("malformed: ") + doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw ModelError(file, "<robot>", "missing root element");
+
+  // Our own structural checks first, so that messages name the element (urdfdom logs
+  // its reasons through console_bridge and only returns null).
+  std::set<std::string> link_names;
+  for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const char* n = l->Attribute("name");
+    if (!n) throw ModelError(file, "<link> (line " + std::to_string(l->GetLineNum()) + ")", "has no name");
+    if (!link_names.insert(n).second) throw ModelError(file, "link " + quote(n), "defined twice");
+  }
+  std::vector<std::string> joint_order;
+  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* n = j->Attribute("name");
+    const std::string where = "joint " + quote(n ? n : "?") + " (line " + std::to_string(j->GetLineNum()) + ")";
+    if (!n) throw ModelError(file, where, "has no name");
+    const char* type = j->Attribute("type");
+    if (!type) throw ModelError(file, where, "has no type");
+    for (const char* tag : {"parent", "child"}) {
+      const auto* e = j->FirstChildElement(tag);
+      const char* ln = e ? e->Attribute("link") : nullptr;
+      if (!ln) throw ModelError(file, where, std::string("has no <") + tag + " link=...>");
+      if (!link_names.count(ln))
+        throw ModelError(file, where, std::string(tag) + " link " + quote(ln) + " does not exist");
+    }
+    const std::string t = type;
+    if ((t == "revolute" || t == "prismatic") && !j->FirstChildElement("limit"))
+      throw ModelError(file, where, "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
+    joint_order.push_back(n);
+  }
+
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model) throw ModelError(file, "URDF", "urdfdom rejected the model (its reason is printed above)");
+  d.name = model->getName();
+  d.root_link = model->getRoot() ? model->getRoot()->name : "";
+
+  for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const std::string n = l->Attribute("name");
+    auto link = model->getLink(n);
+    LinkDescription ld;
+    ld.name = n;
+    if (link && link->inertial) {
+      const auto& in = *link->inertial;
+      InertialDescription id;
+      id.mass = in.mass;
+      id.origin = toPose(in.origin);
+      id.inertia = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
+      const std::string where = "link " + quote(n) + " <inertial>";
+      if (!std::isfinite(id.mass) || id.mass < 0)
+        throw ModelError(file, where, "mass " + std::to_string(id.mass) + " kg is negative or not finite");
+      const std::string why = checkInertiaPhysical(id.inertia);
+      if (!why.empty()) throw ModelError(file, where, why);
+      ld.inertial = id;
+    }
+    d.links.push_back(ld);
+  }
+  for (const auto& n : joint_order) {
+    auto j = model->getJoint(n);
+    JointDescription jd;
+    jd.name = n;
+    jd.parent = j->parent_link_name;
+    jd.child = j->child_link_name;
+    jd.origin = toPose(j->parent_to_joint_origin_transform);
+    switch (j->type) {
+      case urdf::Joint::FIXED: jd.type = JointType::Fixed; break;
+      case urdf::Joint::REVOLUTE: jd.type = JointType::Revolute; break;
+      case urdf::Joint::CONTINUOUS: jd.type = JointType::Continuous; break;
+      case urdf::Joint::PRISMATIC: jd.type = JointType::Prismatic; break;
+      case urdf::Joint::PLANAR: jd.type = JointType::Planar; break;
+      case urdf::Joint::FLOATING: jd.type = JointType::Floating; break;
+      default: throw ModelError(file, "joint " + quote(n), "unsupported joint type");
+    }
+    const double ax = j->axis.x, ay = j->axis.y, az = j->axis.z;
+    const double norm = std::sqrt(ax * ax + ay * ay + az * az);
+    const bool needs_axis = jd.type != JointType::Fixed && jd.type != JointType::Floating;
+    if (needs_axis) {
+      // urdfdom does not normalize the axis and accepts zero (SIMBODY_ON_DEBIAN item 5).
+      if (!(norm > 1e-12) || !std::isfinite(norm))
+        throw ModelError(file, "joint " + quote(n) + " <axis>",
+                         "axis (" + std::to_string(ax) + " " + std::to_string(ay) + " " +
+                             std::to_string(az) + ") has zero length");
+      jd.axis = {ax / norm, ay / norm, az / norm};
+    }
+    if (j->limits) {
+      jd.lower = j->limits->lower;
+      jd.upper = j->limits->upper;
+    }
+    for (const auto* je = robot->FirstChildElement("joint"); je; je = je->NextSiblingElement("joint"))
+      if (n == je->Attribute("name")) jd.line = je->GetLineNum();
+    d.joints.push_back(jd);
+  }
+  readExtension(robot, d);
+  checkExtensionAgainstTree(d);
+  return d;
+}
+
+ModelDescription readModelFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path, "file", "cannot be opened");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parseModelString(ss.str(), path);
+}
+
+}  // namespace flapbody

@@ -1,0 +1,26 @@
+#pragma once
+// Errors of model input. Every message names the file, the element (link, joint,
+// extension element or attribute) and the offending value, so that a researcher can fix
+// the model without reading code. Commands turn a ModelError into a non-zero exit.
+#include <stdexcept>
+#include <string>
+
+namespace flapbody {
+
+class ModelError : public std::runtime_error {
+public:
+  /// file: the model file (may be empty for models built in memory); element: for example
+  /// "joint 'flap_left'" or "<flapbody:wing name='left'> attribute r2_hat".
+  ModelError(const std::string& file, const std::string& element, const std::string& what)
+      : std::runtime_error((file.empty() ? std::string("model") : file) + ": " + element + ": " +
+                           what),
+        file_(file),
+        element_(element) {}
+  const std::string& getFile() const { return file_; }
+  const std::string& getElement() const { return element_; }
+
+private:
+  std::string file_, element_;
+};
+
+}  // namespace flapbody

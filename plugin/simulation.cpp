@@ -1,0 +1,244 @@
+#include "plugin/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flapbody {
+
+namespace sb = SimTK;
+
+sb::Vector calcInputResponse(const FlapModel& model, const sb::State& state) {
+  sb::State s = state;
+  const auto& system = model.getSystem();
+  system.realize(s, sb::Stage::Position);
+  sb::Vector B(s.getNU(), 0.0);
+  for (auto ix : model.getActuated())
+    B[model.getMatter().getMobilizedBody(ix).getFirstUIndex(s)] = 1.0;
+  sb::Vector MinvB;
+  model.getMatter().multiplyByMInv(s, B, MinvB);
+  return MinvB;
+}
+
+void setBranchesFromState(const FlapModel& model, sb::State& s) {
+  // The sign of phi-dot, or on the switching surface the side the input pushes to.
+  const double tau0 = model.getInput(s).calcTorque(s.getTime());
+  const sb::Vector b = calcInputResponse(model, s);
+  for (int w = 0; w < model.getNumWings(); ++w) {
+    const WingInfo& wing = model.getWing(w);
+    const double u = s.getU()[wing.flap_u];
+    const int sign = u > 0 ? 1 : (u < 0 ? -1 : (b[wing.flap_u] * tau0 >= 0 ? 1 : -1));
+    model.setStrokeSign(s, w, sign);
+  }
+  model.getSystem().realize(s, sb::Stage::Velocity);
+}
+
+void settleOnPeriodicFlap(const FlapModel& model, sb::State& s, int cycles) {
+  SimulationOptions opt;
+  opt.cycles = 1;
+  opt.samples_per_cycle = 100;
+  // Each pass removes the drift of one cycle; the velocity mismatch decays with the flap
+  // damping (by about 4x per cycle for the hawkmoth), so stop once a cycle drifts < 1e-6 rad.
+  constexpr double kDriftTolerance = 1e-6;
+  for (int k = 0; k < cycles; ++k) {
+    const SimulationResult r = simulate(model, s, opt);
+    double drift = 0;
+    std::vector<double> lo, hi;
+    // Extremes of each actuated joint's q over the cycle, from the samples.
+    const auto& fq = model.getFreeQIndices();
+    sb::State next = s;
+    for (auto ix : model.getActuated()) {
+      const auto& mb = model.getMatter().getMobilizedBody(ix);
+      if (mb.isLockedByDefault()) continue;
+      const int q = mb.getFirstQIndex(s), u = mb.getFirstUIndex(s);
+      const auto it = std::find(fq.begin(), fq.end(), q);
+      if (it == fq.end()) continue;
+      const size_t xi = it - fq.begin();
+      double qmin = 1e300, qmax = -1e300;
+      for (const auto& smp : r.samples) {
+        qmin = std::min(qmin, smp.x[xi]);
+        qmax = std::max(qmax, smp.x[xi]);
+      }
+      const double cycle_mean = 0.5 * (qmin + qmax);
+      drift = std::max(drift, std::abs(cycle_mean));
+      next.updQ()[q] = r.final_state.getQ()[q] - cycle_mean;
+      next.updU()[u] = r.final_state.getU()[u];
+    }
+    next.setTime(s.getTime());
+    setBranchesFromState(model, next);
+    s = next;
+    if (k > 0 && drift < kDriftTolerance) break;
+  }
+}
+
+sb::State makeInitialState(const FlapModel& model, InitialCondition init, int settle_cycles) {
+  sb::State s = model.getDefaultState();
+  const auto& system = model.getSystem();
+  const InputSettings& in = model.getInput(s);
+  if (init == InitialCondition::Harmonic && in.omega > 0) {
+    const sb::Vector b = calcInputResponse(model, s);
+    std::vector<double> a = in.harmonics_cos, bs = in.harmonics_sin;
+    if (a.empty()) a.push_back(0);
+    a[0] += in.amplitude;
+    double p0 = 0, v0 = 0;  // sum a_k/(k w)^2, sum b_k/(k w)
+    for (size_t k = 0; k < a.size(); ++k) p0 += a[k] / std::pow((k + 1) * in.omega, 2);
+    for (size_t k = 0; k < bs.size(); ++k) v0 += bs[k] / ((k + 1) * in.omega);
+    for (auto ix : model.getActuated()) {
+      const auto& mb = model.getMatter().getMobilizedBody(ix);
+      const int u = mb.getFirstUIndex(s);
+      if (mb.isLockedByDefault()) continue;
+      mb.setOneQ(s, 0, -b[u] * p0);
+      mb.setOneU(s, 0, -b[u] * v0);
+    }
+  }
+  setBranchesFromState(model, s);
+  if (init == InitialCondition::Harmonic && in.omega > 0 && settle_cycles > 0)
+    settleOnPeriodicFlap(model, s, settle_cycles);
+  return s;
+}
+
+namespace {
+
+Sample makeSample(const FlapModel& model, const sb::State& s) {
+  Sample out;
+  out.time = s.getTime();
+  const sb::Vector x = model.getStateVector(s);
+  out.x.resize(x.size());
+  for (int i = 0; i < x.size(); ++i) out.x[i] = x[i];
+  for (int w = 0; w < model.getNumWings(); ++w) {
+    out.eta.push_back(model.getWingPitch(s, w));
+    out.loads.push_back(model.calcWingLoads(s, w));
+  }
+  out.tau = model.getInput(s).calcTorque(s.getTime());
+  out.com_height = model.getMatter().calcSystemMassCenterLocationInGround(s)[2];
+  return out;
+}
+
+/// Running cycle accumulator (trapezoid rule on the samples of one cycle).
+struct CycleAccumulator {
+  std::vector<double> phi_max, phi_min, lift_int, moment_int;
+  double z0 = 0;
+  bool started = false;
+  Sample last;
+
+  void start(const FlapModel& model, const Sample& first, const std::vector<int>& flap_x) {
+    const size_t n = model.getNumWings();
+    phi_max.assign(n, -1e300);
+    phi_min.assign(n, 1e300);
+    lift_int.assign(n, 0);
+    moment_int.assign(n, 0);
+    z0 = first.com_height;
+    last = first;
+    started = true;
+    addExtremes(first, flap_x);
+  }
+  void addExtremes(const Sample& smp, const std::vector<int>& flap_x) {
+    for (size_t w = 0; w < phi_max.size(); ++w) {
+      if (flap_x[w] < 0) continue;
+      phi_max[w] = std::max(phi_max[w], smp.x[flap_x[w]]);
+      phi_min[w] = std::min(phi_min[w], smp.x[flap_x[w]]);
+    }
+  }
+  void add(const Sample& smp, const std::vector<int>& flap_x) {
+    const double dt = smp.time - last.time;
+    for (size_t w = 0; w < phi_max.size(); ++w) {
+      lift_int[w] += 0.5 * dt * (smp.loads[w].lift + last.loads[w].lift);
+      moment_int[w] += 0.5 * dt * (smp.loads[w].flap_moment + last.loads[w].flap_moment);
+    }
+    addExtremes(smp, flap_x);
+    last = smp;
+  }
+};
+
+}  // namespace
+
+SimulationResult simulate(const FlapModel& model, const sb::State& initial,
+                          const SimulationOptions& opt) {
+  const auto& system = model.getSystem();
+  const auto& desc = model.getDescription();
+  if (!(opt.cycles > 0)) throw std::invalid_argument("--cycles must be > 0");
+  if (!(opt.accuracy > 0 && opt.accuracy < 1)) throw std::invalid_argument("--accuracy must lie in (0, 1)");
+  if (opt.samples_per_cycle < 4) throw std::invalid_argument("samples per cycle must be >= 4");
+  const double f = desc.stroke ? desc.stroke->frequency : 1.0;
+  const double T = 1.0 / f;
+
+  SimulationResult res;
+  res.period = T;
+  res.state_names = model.getStateNames();
+  for (int w = 0; w < model.getNumWings(); ++w) res.wing_names.push_back(model.getWing(w).name);
+  std::vector<int> flap_x;  // index in x of each wing's flap q, -1 if locked
+  for (int w = 0; w < model.getNumWings(); ++w) {
+    const auto& mb = model.getMatter().getMobilizedBody(model.getWing(w).flap_mobilizer);
+    const int q = mb.getFirstQIndex(initial);
+    const auto& fq = model.getFreeQIndices();
+    auto it = std::find(fq.begin(), fq.end(), q);
+    flap_x.push_back(it == fq.end() ? -1 : static_cast<int>(it - fq.begin()));
+  }
+  for (auto* h : model.getReversalHandlers()) h->clearFlipTimes();
+
+  sb::RungeKuttaMersonIntegrator integ(system);
+  integ.setAccuracy(opt.accuracy);
+  integ.setMaximumStepSize(opt.max_step_fraction * T);
+  integ.setReturnEveryInternalStep(false);
+  sb::TimeStepper ts(system, integ);
+  sb::State s0 = initial;
+  system.realize(s0, sb::Stage::Acceleration);
+  ts.initialize(s0);
+
+  const int n_total = static_cast<int>(std::llround(opt.cycles * opt.samples_per_cycle));
+  const double t0 = initial.getTime();
+  const double weight = model.getTotalMass() * model.getGravity();
+  CycleAccumulator acc;
+  Sample smp = makeSample(model, integ.getState());
+  if (opt.record_samples) res.samples.push_back(smp);
+  acc.start(model, smp, flap_x);
+  int cycle = 0;
+  for (int k = 1; k <= n_total; ++k) {
+    const double t = t0 + T * k / opt.samples_per_cycle;
+    try {
+      ts.stepTo(t);
+    } catch (const std::exception& e) {
+      throw SimulationError("integrator failed at t = " + std::to_string(integ.getTime()) +
+                            " s (accuracy " + std::to_string(opt.accuracy) + "): " + e.what());
+    }
+    const sb::State& s = integ.getState();
+    const sb::Vector& y = s.getY();
+    for (int i = 0; i < y.size(); ++i)
+      if (!std::isfinite(y[i]))
+        throw SimulationError("state became non-finite at t = " + std::to_string(s.getTime()) + " s");
+    smp = makeSample(model, s);
+    if (opt.record_samples) res.samples.push_back(smp);
+    acc.add(smp, flap_x);
+    if (k % opt.samples_per_cycle == 0) {
+      CycleSummary c;
+      c.cycle = cycle++;
+      c.weight = weight;
+      c.climb = smp.com_height - acc.z0;
+      for (int w = 0; w < model.getNumWings(); ++w) {
+        WingCycleSummary ws;
+        ws.name = res.wing_names[w];
+        if (flap_x[w] >= 0) {
+          ws.amplitude = 0.5 * (acc.phi_max[w] - acc.phi_min[w]);
+          ws.mean = 0.5 * (acc.phi_max[w] + acc.phi_min[w]);
+        }
+        ws.mean_lift = acc.lift_int[w] / T;
+        ws.mean_flap_moment = acc.moment_int[w] / T;
+        c.mean_vertical_force += ws.mean_lift;
+        c.wings.push_back(ws);
+      }
+      res.cycles.push_back(c);
+      acc.start(model, smp, flap_x);
+      if (opt.progress) opt.progress(s.getTime(), t0 + T * opt.cycles);
+    }
+  }
+  for (auto* h : model.getReversalHandlers())
+    res.reversal_times.insert(res.reversal_times.end(), h->getFlipTimes().begin(),
+                              h->getFlipTimes().end());
+  std::sort(res.reversal_times.begin(), res.reversal_times.end());
+  res.reversals = static_cast<int>(res.reversal_times.size());
+  res.steps_taken = integ.getNumStepsTaken();
+  res.steps_attempted = integ.getNumStepsAttempted();
+  res.final_state = integ.getState();
+  return res;
+}
+
+}  // namespace flapbody

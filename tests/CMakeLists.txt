@@ -1,0 +1,29 @@
+# One GoogleTest executable per file. Folders select what a test links:
+#   tests/averaging/*.cpp -> the Eigen-only averaging core
+#   tests/plugin/*.cpp    -> the Simbody plugin
+#   tests/apps/*.cpp      -> plugin + the flapbody command (run through FLAPBODY_EXE)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(flapbody_add_tests folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    set(target test_${folder}_${name})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${target} PRIVATE
+      FLAPBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      FLAPBODY_EXE="$<TARGET_FILE:flapbody>"
+      FLAPBODY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+flapbody_add_tests(averaging flapbody::averaging_core)
+flapbody_add_tests(plugin flapbody::plugin nlohmann_json::nlohmann_json Boost::headers)
+flapbody_add_tests(apps flapbody::plugin nlohmann_json::nlohmann_json)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+endif()
