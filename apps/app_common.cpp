@@ -35,11 +35,14 @@ void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 void Progress::update(double done, double total) {
   const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;
   if (pct == last_percent_) return;
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() < 1.0) return;
   last_percent_ = pct;
   if (::isatty(STDERR_FILENO))
     std::cerr << "\r" << what_ << ": " << pct << " %" << std::flush;
-  else if (pct % 10 == 0)
+  else if (pct / 10 != last_decile_) {
+    last_decile_ = pct / 10;
     std::cerr << what_ << ": " << pct << " %\n";
+  }
 }
 
 void Progress::finish() {

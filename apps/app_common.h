@@ -3,6 +3,7 @@
 // name, rename on success, so that a failure never leaves a partial file), JSON printing,
 // progress on stderr, and loading a model with the options every command shares.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -20,16 +21,19 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 /// Prints JSON to stdout (2-space indent, full double precision).
 void printJson(const nlohmann::json& j);
 
-/// A progress line on stderr, rewritten in place when stderr is a terminal.
+/// A progress line on stderr (rewritten in place on a terminal, every 10 % otherwise),
+/// shown only once the work has run for a second: short runs stay quiet.
 class Progress {
 public:
-  explicit Progress(std::string what) : what_(std::move(what)) {}
+  explicit Progress(std::string what)
+      : what_(std::move(what)), start_(std::chrono::steady_clock::now()) {}
   void update(double done, double total);
   void finish();
 
 private:
   std::string what_;
-  int last_percent_ = -1;
+  std::chrono::steady_clock::time_point start_;
+  int last_percent_ = -1, last_decile_ = -1;
 };
 
 /// Reads and builds a model; ModelError propagates (main turns it into exit status 1).

@@ -81,6 +81,8 @@ void run(const SimulateOptions& o) {
   if (model.getActuated().empty())
     throw std::invalid_argument(o.model + ": the model has no actuated joint (<flapbody:stroke actuated=...>)");
   const HoverFigures h = calcHoverFigures(model);
+  // Without --U: the model's own amplitude attribute, else the eq.-19 trim torque.
+  if (o.amplitude.empty() && !model.getDescription().stroke->amplitude) eq19 = true;
   if (eq19) {
     if (!h.available || !(h.U_trim_eq19 > 0))
       throw std::invalid_argument(o.model + ": --U eq19 needs wings with lift (k_L > 0)");
@@ -171,7 +173,7 @@ void registerSimulate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "Simulate flapping flight with quasi-steady aerodynamics");
   sub->add_option("MODEL", o->model, "model file (URDF + flapbody extension)")->required();
   sub->add_option("--cycles", o->cycles, "duration in wingbeats")->required();
-  sub->add_option("--U", o->amplitude, "input amplitude per wing [N m], or 'eq19' (the trim law)");
+  sub->add_option("--U", o->amplitude, "input amplitude per wing [N m], or 'eq19' (the trim law; the default unless the model gives <flapbody:stroke amplitude>)");
   sub->add_option("--init", o->init, "initial condition: harmonic (symmetric flap) or rest");
   sub->add_option("--fix", o->fix, "joints held at q = 0 (e.g. heave body_pitch: tethered)");
   sub->add_option("--accuracy", o->accuracy, "integrator accuracy (default 1e-6)");

@@ -287,8 +287,9 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
   for (const auto& info : m.wings) {
     if (!info.pitch_motion) continue;
     for (int sign : {+1, -1}) {
+      const double period = 1.0 / desc.stroke->frequency;
       auto* h = new StrokeReversalHandler(m.system, info.flap_mobilizer, *info.pitch_motion, sign,
-                                          0.01);
+                                          0.01, 0.02 * period);
       m.system.addEventHandler(h);
       m.handlers.push_back(h);
     }

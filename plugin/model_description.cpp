@@ -148,13 +148,13 @@ public:
 
   double getPositive(const char* attr, std::optional<double> fallback = std::nullopt) const {
     const double d = getDouble(attr, fallback);
-    if (!(d > 0)) fail(attr, "value " + std::to_string(d) + " must be > 0");
+    if (!(d > 0)) fail(attr, "value " + formatNumber(d) + " must be > 0");
     return d;
   }
 
   double getFraction(const char* attr, double fallback) const {
     const double d = getDouble(attr, fallback);
-    if (!(d >= 0 && d <= 1)) fail(attr, "value " + std::to_string(d) + " must lie in [0, 1]");
+    if (!(d >= 0 && d <= 1)) fail(attr, "value " + formatNumber(d) + " must lie in [0, 1]");
     return d;
   }
 
@@ -188,7 +188,7 @@ void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
       s.frequency = r.getPositive("frequency");
       const double alpha_deg = r.getDouble("alpha_m_deg", 30.0);
       if (!(alpha_deg >= 0 && alpha_deg <= 90))
-        r.fail("alpha_m_deg", "value " + std::to_string(alpha_deg) + " must lie in [0, 90]");
+        r.fail("alpha_m_deg", "value " + formatNumber(alpha_deg) + " must lie in [0, 90]");
       s.alpha_m = alpha_deg * M_PI / 180.0;
       s.actuated = r.getWords("actuated");
       if (s.actuated.empty()) r.fail("actuated", "lists no joint");
@@ -222,13 +222,13 @@ void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
       w.r1_hat = r.getDouble("r1_hat");
       w.r2_hat = r.getDouble("r2_hat");
       if (!(w.r1_hat > 0 && w.r1_hat < 1))
-        r.fail("r1_hat", "value " + std::to_string(w.r1_hat) + " must lie in (0, 1)");
+        r.fail("r1_hat", "value " + formatNumber(w.r1_hat) + " must lie in (0, 1)");
       if (!(w.r2_hat > w.r1_hat && w.r2_hat < 1))
-        r.fail("r2_hat", "value " + std::to_string(w.r2_hat) + " must satisfy r1_hat (" +
-                             std::to_string(w.r1_hat) + ") < r2_hat < 1");
+        r.fail("r2_hat", "value " + formatNumber(w.r2_hat) + " must satisfy r1_hat (" +
+                             formatNumber(w.r1_hat) + ") < r2_hat < 1");
       const double bracket = w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
       if (!(bracket > 0))
-        r.fail("r2_hat", "value " + std::to_string(w.r2_hat) +
+        r.fail("r2_hat", "value " + formatNumber(w.r2_hat) +
                              " too large for r1_hat: the Beta chord parameters are not positive");
       w.pitch_axis = r.getFraction("pitch_axis", 0.25);
       w.velocity_point = r.getFraction("velocity_point", 0.75);
@@ -239,7 +239,7 @@ void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
       }
       const double nodes = r.getDouble("quadrature_nodes", 40.0);
       if (!(nodes >= 3 && nodes <= 1000 && nodes == std::floor(nodes)))
-        r.fail("quadrature_nodes", "value " + std::to_string(nodes) + " must be an integer in [3, 1000]");
+        r.fail("quadrature_nodes", "value " + formatNumber(nodes) + " must be an integer in [3, 1000]");
       w.quadrature_nodes = static_cast<int>(nodes);
       d.wings.push_back(w);
     } else {
@@ -352,7 +352,7 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       id.inertia = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
       const std::string where = "link " + quote(n) + " <inertial>";
       if (!std::isfinite(id.mass) || id.mass < 0)
-        throw ModelError(file, where, "mass " + std::to_string(id.mass) + " kg is negative or not finite");
+        throw ModelError(file, where, "mass " + formatNumber(id.mass) + " kg is negative or not finite");
       const std::string why = checkInertiaPhysical(id.inertia);
       if (!why.empty()) throw ModelError(file, where, why);
       ld.inertial = id;
@@ -382,8 +382,8 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       // urdfdom does not normalize the axis and accepts zero (SIMBODY_ON_DEBIAN item 5).
       if (!(norm > 1e-12) || !std::isfinite(norm))
         throw ModelError(file, "joint " + quote(n) + " <axis>",
-                         "axis (" + std::to_string(ax) + " " + std::to_string(ay) + " " +
-                             std::to_string(az) + ") has zero length");
+                         "axis (" + formatNumber(ax) + " " + formatNumber(ay) + " " +
+                             formatNumber(az) + ") has zero length");
       jd.axis = {ax / norm, ay / norm, az / norm};
     }
     if (j->limits) {

@@ -2,10 +2,19 @@
 // Errors of model input. Every message names the file, the element (link, joint,
 // extension element or attribute) and the offending value, so that a researcher can fix
 // the model without reading code. Commands turn a ModelError into a non-zero exit.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace flapbody {
+
+/// A number as a message shows it: shortest round-trip-ish form (%.10g), so that tiny
+/// insect-scale values are not printed as 0.000000.
+inline std::string formatNumber(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 
 class ModelError : public std::runtime_error {
 public:

@@ -62,6 +62,8 @@ struct SpanQuadrature {
 /// node count (and the planform's endpoint exponents, calcTanhSinhStep) so that I_k1 is
 /// reproduced to 1e-10 and I_k2, I_k3 to 1e-8 relative for planforms like the hawkmoth's
 /// (lambda about 0.88) at the default 40 nodes. Throws std::invalid_argument for nodes < 3.
+/// A tip node whose R r_hat rounds to R is stored as the largest double below R; its cached
+/// chord comes from the exact 1 - r_hat.
 SpanQuadrature makeSpanQuadrature(const BetaPlanform& planform, int nodes);
 
 /// Step h of the tanh-sinh rule with `nodes` nodes for integrands whose smallest endpoint

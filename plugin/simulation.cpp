@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plugin/model_error.h"
+
 namespace flapbody {
 
 namespace sb = SimTK;
@@ -179,6 +181,8 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   integ.setAccuracy(opt.accuracy);
   integ.setMaximumStepSize(opt.max_step_fraction * T);
   integ.setReturnEveryInternalStep(false);
+  // Samples are interpolated within steps rather than forcing a step end at each sample.
+  integ.setAllowInterpolation(true);
   sb::TimeStepper ts(system, integ);
   sb::State s0 = initial;
   system.realize(s0, sb::Stage::Acceleration);
@@ -196,15 +200,24 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
     const double t = t0 + T * k / opt.samples_per_cycle;
     try {
       ts.stepTo(t);
+      for (auto* h : model.getReversalHandlers())
+        if (h->isChattering())
+          throw SimulationError(
+              "stroke reversal chatters at t = " + formatNumber(integ.getTime()) +
+              " s: phi-dot is held at 0 (both sides of the switching surface push back to it; "
+              "the input is too weak to carry the wing through reversal, e.g. U = " +
+              formatNumber(model.getInput(initial).amplitude) + " N m)");
+    } catch (const SimulationError&) {
+      throw;
     } catch (const std::exception& e) {
-      throw SimulationError("integrator failed at t = " + std::to_string(integ.getTime()) +
-                            " s (accuracy " + std::to_string(opt.accuracy) + "): " + e.what());
+      throw SimulationError("integrator failed at t = " + formatNumber(integ.getTime()) +
+                            " s (accuracy " + formatNumber(opt.accuracy) + "): " + e.what());
     }
     const sb::State& s = integ.getState();
     const sb::Vector& y = s.getY();
     for (int i = 0; i < y.size(); ++i)
       if (!std::isfinite(y[i]))
-        throw SimulationError("state became non-finite at t = " + std::to_string(s.getTime()) + " s");
+        throw SimulationError("state became non-finite at t = " + formatNumber(s.getTime()) + " s");
     smp = makeSample(model, s);
     if (opt.record_samples) res.samples.push_back(smp);
     acc.add(smp, flap_x);

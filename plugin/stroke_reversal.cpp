@@ -42,12 +42,13 @@ void setStrokeSign(const SimTK::MultibodySystem& system, const PitchScheduleMoti
 StrokeReversalHandler::StrokeReversalHandler(const SimTK::MultibodySystem& system,
                                              SimTK::MobilizedBodyIndex flap_mobilizer,
                                              const PitchScheduleMotionImpl& motion, int new_sign,
-                                             double localization_window)
+                                             double localization_window, double chatter_window)
     : SimTK::TriggeredEventHandler(SimTK::Stage::Velocity),
       system_(system),
       flap_(flap_mobilizer),
       motion_(motion),
-      new_sign_(new_sign) {
+      new_sign_(new_sign),
+      chatter_window_(chatter_window) {
   getTriggerInfo().setTriggerOnRisingSignTransition(new_sign > 0);
   getTriggerInfo().setTriggerOnFallingSignTransition(new_sign < 0);
   getTriggerInfo().setRequiredLocalizationTimeWindow(localization_window);
@@ -62,6 +63,12 @@ void StrokeReversalHandler::handleEvent(SimTK::State& s, SimTK::Real, bool& shou
   if (motion_.getSign(s) == new_sign_) return;
   flip_times_.push_back(s.getTime());
   setStrokeSign(system_, motion_, s, new_sign_);
+  const size_t n = flip_times_.size();
+  if (n >= static_cast<size_t>(kMaxFlipsPerWindow) &&
+      flip_times_.back() - flip_times_[n - kMaxFlipsPerWindow] < chatter_window_) {
+    chattering_ = true;
+    should_terminate = true;
+  }
 }
 
 }  // namespace flapbody

@@ -54,24 +54,35 @@ void setStrokeSign(const SimTK::MultibodySystem& system, const PitchScheduleMoti
 /// simulation started at rest on the switching surface keeps its initial branch.
 class StrokeReversalHandler : public SimTK::TriggeredEventHandler {
 public:
+  /// chatter_window [s]: if this handler fires kMaxFlipsPerWindow times within that
+  /// window, the wing is sliding on the switching surface (both sides of phi-dot = 0 push
+  /// back to it: Zeno switching of the paper's pitch rule, e.g. with too small an input);
+  /// the handler then terminates the integration and isChattering() reports it.
   StrokeReversalHandler(const SimTK::MultibodySystem& system,
                         SimTK::MobilizedBodyIndex flap_mobilizer,
                         const PitchScheduleMotionImpl& motion, int new_sign,
-                        double localization_window);
+                        double localization_window, double chatter_window);
+  static constexpr int kMaxFlipsPerWindow = 8;
 
   SimTK::Real getValue(const SimTK::State& s) const override;
   void handleEvent(SimTK::State& s, SimTK::Real accuracy, bool& should_terminate) const override;
 
   /// Diagnostics only (never read by a realization): times at which this handler fired.
   const std::vector<double>& getFlipTimes() const { return flip_times_; }
-  void clearFlipTimes() const { flip_times_.clear(); }
+  void clearFlipTimes() const {
+    flip_times_.clear();
+    chattering_ = false;
+  }
+  bool isChattering() const { return chattering_; }
 
 private:
   const SimTK::MultibodySystem& system_;
   SimTK::MobilizedBodyIndex flap_;
   const PitchScheduleMotionImpl& motion_;
   int new_sign_;
+  double chatter_window_;
   mutable std::vector<double> flip_times_;
+  mutable bool chattering_ = false;
 };
 
 }  // namespace flapbody
