@@ -16,7 +16,8 @@ function(flapbody_add_tests folder)
       FLAPBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FLAPBODY_EXE="$<TARGET_FILE:flapbody>"
       FLAPBODY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600)
   endforeach()
 endfunction()
 

@@ -1,0 +1,158 @@
+#include "averaging/core/numerical_derivative.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace flapbody::averaging {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+void checkArgument(const char* what, const Eigen::VectorXd& v, int n) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string("numerical derivative: ") + what +
+                                " has the wrong dimension");
+  }
+}
+
+// DV v from the analytic Jacobian J: rounding of the product, at most about n eps |J||v|.
+VectorEstimate calcFromJacobian(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& v) {
+  VectorEstimate out;
+  out.value = jacobian * v;
+  const double n = static_cast<double>(v.size());
+  out.error = (n + 2) * kEps * (jacobian.cwiseAbs() * v.cwiseAbs());
+  return out;
+}
+
+// Uncertainty of the step t of x + t v caused by rounding the point, in units of t.
+double calcStepNoise(const Eigen::VectorXd& x, const Eigen::VectorXd& scale, double norm_v) {
+  return kEps * calcScaledNorm(x, scale) / norm_v;
+}
+
+// DV(x) v for v inside the quadratic set: exact central difference with a large step.
+VectorEstimate calcQuadraticDerivative(const VectorField& field, const Eigen::VectorXd& x,
+                                       const Eigen::VectorXd& v, const DerivativeOptions& o) {
+  const double norm_v = calcScaledNorm(v, field.getScale());
+  const double h = o.quadratic_step / norm_v;
+  const double step_noise = calcStepNoise(x, field.getScale(), norm_v);
+  const double relative_noise = o.richardson.relative_noise;
+  VectorEstimate out;
+  auto difference = [&](double step, Eigen::ArrayXd& floor) {
+    const FieldValue plus = field.calcValueWithError(x + step * v);
+    const FieldValue minus = field.calcValueWithError(x - step * v);
+    out.field_evaluations += 2;
+    const Eigen::ArrayXd d = (plus.value - minus.value).array() / (2 * step);
+    floor = (plus.error.array().abs() + minus.error.array().abs() +
+             relative_noise * (plus.value.array().abs() + minus.value.array().abs())) /
+                (2 * step) +
+            d.abs() * (step_noise / step);
+    return d;
+  };
+  Eigen::ArrayXd floor_full;
+  const Eigen::ArrayXd full = difference(h, floor_full);
+  out.value = full.matrix();
+  out.error = floor_full.matrix();
+  if (o.check_quadratic) {
+    Eigen::ArrayXd floor_half;
+    const Eigen::ArrayXd half = difference(h / 2, floor_half);
+    const Eigen::ArrayXd gap = (full - half).abs();
+    // A cubic term c t^3 gives D_h - D'(0) = c h^2 and D_h - D_(h/2) = (3/4) c h^2.
+    out.error = out.error.cwiseMax((o.richardson.safety_factor * 4.0 / 3.0 * gap).matrix());
+    for (Eigen::Index k = 0; k < gap.size(); ++k) {
+      if (gap(k) > o.quadratic_check_margin * (floor_full(k) + floor_half(k))) {
+        ++out.nonquadratic_entries;
+      }
+    }
+  }
+  return out;
+}
+
+// DV(x) v for a general v by the Ridders-Richardson tableau.
+VectorEstimate calcTableauDerivative(const VectorField& field, const Eigen::VectorXd& x,
+                                     const Eigen::VectorXd& v, const DerivativeOptions& o) {
+  const double norm_v = calcScaledNorm(v, field.getScale());
+  const Path path = [&field, &x, &v](double t) { return field.calcValueWithError(x + t * v); };
+  return calcRichardsonDerivative(path, o.initial_step / norm_v,
+                                  calcStepNoise(x, field.getScale(), norm_v), o.richardson);
+}
+
+void accumulate(VectorEstimate& total, const VectorEstimate& part) {
+  total.value += part.value;
+  total.error += part.error;
+  total.field_evaluations += part.field_evaluations;
+  total.low_order_entries += part.low_order_entries;
+  total.nonquadratic_entries += part.nonquadratic_entries;
+}
+
+}  // namespace
+
+double calcScaledNorm(const Eigen::VectorXd& v, const Eigen::VectorXd& scale) {
+  if (v.size() != scale.size()) {
+    throw std::invalid_argument("calcScaledNorm: vector and scale differ in dimension");
+  }
+  if (v.size() == 0) return 0.0;
+  return (v.array().abs() / scale.array()).maxCoeff();
+}
+
+VectorEstimate calcDirectionalDerivative(const VectorField& field, const Eigen::VectorXd& x,
+                                         const Eigen::VectorXd& direction,
+                                         const DerivativeOptions& o) {
+  const int n = field.getDimension();
+  checkArgument("x", x, n);
+  checkArgument("direction", direction, n);
+  if (o.use_analytic_jacobian && field.getAffineForm()) {
+    return calcFromJacobian(field.getAffineForm()->matrix, direction);
+  }
+  if (o.use_analytic_jacobian && field.hasJacobian()) {
+    return calcFromJacobian(field.calcJacobian(x), direction);
+  }
+  Eigen::VectorXd along_quadratic = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd remainder = direction;
+  if (o.use_quadratic_coordinates) {
+    for (int i = 0; i < n; ++i) {
+      if (field.isQuadraticAlong(i)) {
+        along_quadratic(i) = direction(i);
+        remainder(i) = 0;
+      }
+    }
+  }
+  VectorEstimate out;
+  out.value = Eigen::VectorXd::Zero(n);
+  out.error = Eigen::VectorXd::Zero(n);
+  if (calcScaledNorm(remainder, field.getScale()) > 0) {
+    accumulate(out, calcTableauDerivative(field, x, remainder, o));
+  }
+  if (calcScaledNorm(along_quadratic, field.getScale()) > 0) {
+    accumulate(out, calcQuadraticDerivative(field, x, along_quadratic, o));
+  }
+  return out;
+}
+
+MatrixEstimate calcJacobian(const VectorField& field, const Eigen::VectorXd& x,
+                            const DerivativeOptions& o) {
+  const int n = field.getDimension();
+  checkArgument("x", x, n);
+  MatrixEstimate out;
+  out.value.resize(n, n);
+  out.error.resize(n, n);
+  const bool analytic = o.use_analytic_jacobian && (field.getAffineForm() || field.hasJacobian());
+  const Eigen::MatrixXd jacobian =
+      analytic ? (field.getAffineForm() ? field.getAffineForm()->matrix : field.calcJacobian(x))
+               : Eigen::MatrixXd();
+  for (int j = 0; j < n; ++j) {
+    const Eigen::VectorXd unit = Eigen::VectorXd::Unit(n, j);
+    const VectorEstimate column =
+        analytic ? calcFromJacobian(jacobian, unit) : calcDirectionalDerivative(field, x, unit, o);
+    out.value.col(j) = column.value;
+    out.error.col(j) = column.error;
+    out.field_evaluations += column.field_evaluations;
+    out.low_order_entries += column.low_order_entries;
+    out.nonquadratic_entries += column.nonquadratic_entries;
+  }
+  return out;
+}
+
+}  // namespace flapbody::averaging

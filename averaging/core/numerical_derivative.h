@@ -1,0 +1,62 @@
+#pragma once
+// Derivatives of a vector field V: R^n -> R^n at a point x, each with an error estimate:
+//   the directional derivative DV(x) v = d/dt V(x + t v) at t = 0   (one Lie bracket term), and
+//   the Jacobian DV(x) (n x n), column j = DV(x) e_j                 (A = D Lambda, eq. 20).
+// ANALYSIS.md "Lie brackets": central differences with per-coordinate scaled steps and
+// Richardson extrapolation, error estimate beside each result, exact derivatives along the
+// velocity directions in which the fields are exactly quadratic.
+//
+// Which method is used, in this order:
+//  1. The field has an analytic Jacobian (or an affine form): DV v = J(x) v, error ~ n eps |J||v|.
+//  2. Otherwise the direction is split as v = v_S + v_N, v_S the part along the field's declared
+//     quadratic coordinates S (vector_field.h). By linearity DV v = DV v_S + DV v_N.
+//     - DV v_S: V is a polynomial of degree <= 2 along x + t v_S, so the central difference
+//       (V(x + h v_S) - V(x - h v_S)) / (2h) is exact for every h; a large step (quadratic_step
+//       times the scale) keeps rounding small. With check_quadratic the half step is also taken
+//       (2 more evaluations): for a true quadratic both agree to rounding; otherwise the entry is
+//       counted in nonquadratic_entries and the error estimate (4/3)|D_h - D_(h/2)| (exact for a
+//       cubic term) shows the size of the violation.
+//     - DV v_N: Ridders-Richardson tableau (richardson_derivative.h) with h_0 = initial_step in
+//       the scaled max-norm, i.e. the first step moves no coordinate by more than
+//       initial_step * scale_i.
+// Worked example: pendulum Z(theta, omega) = [omega; (g/l) sin theta], S = {1} (omega):
+// DZ(x) [1; 0] goes through the tableau (about 10-20 evaluations, error ~1e-13 relative),
+// DZ(x) [0; 1] = [1; 0] takes 4 evaluations and is exact to rounding.
+// Error estimates are designed to bound the true error on smooth fields (tested on fields with
+// known derivatives) and to stay large where differences converge only like O(h) (fields that
+// are piecewise smooth across a switching surface; see richardson_derivative.h).
+#include "averaging/core/estimate.h"
+#include "averaging/core/richardson_derivative.h"
+#include "averaging/core/vector_field.h"
+
+namespace flapbody::averaging {
+
+struct DerivativeOptions {
+  /// First Richardson step, relative to the scale: max_i |h v_i| / scale_i = initial_step.
+  double initial_step = 0.1;
+  /// Step along declared quadratic coordinates, relative to the scale (exact for any size).
+  double quadratic_step = 1.0;
+  /// false: treat every coordinate with the tableau (ignores the declared quadratic set).
+  bool use_quadratic_coordinates = true;
+  /// Verify the quadratic declaration with a half step (2 more evaluations per derivative).
+  bool check_quadratic = true;
+  /// |D_h - D_(h/2)| above this many times their rounding floors flags a non-quadratic entry.
+  double quadratic_check_margin = 16.0;
+  /// false: ignore analytic Jacobians and affine forms (to test the numerics on known fields).
+  bool use_analytic_jacobian = true;
+  RichardsonOptions richardson;
+};
+
+/// max_i |v_i| / scale_i: the size of v in units of the scale. v, scale: dimension n.
+double calcScaledNorm(const Eigen::VectorXd& v, const Eigen::VectorXd& scale);
+
+/// DV(x) v with an error estimate. x, direction: dimension n. direction = 0 gives 0 at no cost.
+VectorEstimate calcDirectionalDerivative(const VectorField& field, const Eigen::VectorXd& x,
+                                         const Eigen::VectorXd& direction,
+                                         const DerivativeOptions& options = {});
+
+/// DV(x) (n x n) with an entrywise error estimate. x: dimension n.
+MatrixEstimate calcJacobian(const VectorField& field, const Eigen::VectorXd& x,
+                            const DerivativeOptions& options = {});
+
+}  // namespace flapbody::averaging

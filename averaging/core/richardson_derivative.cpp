@@ -1,0 +1,270 @@
+#include "averaging/core/richardson_derivative.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flapbody::averaging {
+
+namespace {
+
+void checkOptions(double initial_step, double step_noise, const RichardsonOptions& o) {
+  if (!(initial_step > 0) || !std::isfinite(initial_step)) {
+    throw std::invalid_argument("calcRichardsonDerivative: initial_step must be finite and > 0");
+  }
+  if (!(step_noise >= 0)) {
+    throw std::invalid_argument("calcRichardsonDerivative: step_noise must be >= 0");
+  }
+  if (!(o.step_ratio > 1)) {
+    throw std::invalid_argument("calcRichardsonDerivative: step_ratio must be > 1");
+  }
+  if (o.max_levels < 2 || o.min_levels < 2 || o.min_levels > o.max_levels) {
+    throw std::invalid_argument(
+        "calcRichardsonDerivative: need 2 <= min_levels <= max_levels, got " +
+        std::to_string(o.min_levels) + ", " + std::to_string(o.max_levels));
+  }
+  if (!(o.max_tail_ratio > 0 && o.max_tail_ratio < 1)) {
+    throw std::invalid_argument("calcRichardsonDerivative: max_tail_ratio must be in (0, 1)");
+  }
+}
+
+Eigen::ArrayXd getErrorOrZero(const FieldValue& v, Eigen::Index n) {
+  if (v.error.size() == 0) return Eigen::ArrayXd::Zero(n);
+  if (v.error.size() != n) {
+    throw std::invalid_argument("calcRichardsonDerivative: path error has the wrong size");
+  }
+  return v.error.array().abs();
+}
+
+// Per component: the order test. The chosen entry extrapolates column m = (its column - 1),
+// lowered to rows - 4 when needed so that the column holds two ratios;
+// for a smooth path the differences d_r = A(r, m) - A(r-1, m) fall like c^-(2m+2) per row, for
+// an O(h) path like c^-1 in every column. When either of the last two ratios |d_r| / |d_(r-1)|
+// (differences clear of rounding, rows from first_row on) exceeds c^(-low_order_threshold), the
+// error is raised to the tail bound |d_K| rho / (1 - rho) + |kept - A(K, m)|. Returns true
+// when the component is low order.
+bool applyLowOrderTest(const std::vector<std::vector<Eigen::ArrayXd>>& tableau,
+                       const std::vector<std::vector<Eigen::ArrayXd>>& floors, int first_row,
+                       int column, Eigen::Index k, double kept_value, const RichardsonOptions& o,
+                       double& error) {
+  const int rows = static_cast<int>(tableau.size());
+  const double ratio_limit = std::pow(o.step_ratio, -o.low_order_threshold);
+  const int m = column;
+  auto difference = [&](int r) { return tableau[r][m](k) - tableau[r - 1][m](k); };
+  auto isMeaningful = [&](int r) {
+    return std::abs(difference(r)) > o.noise_margin * (floors[r][m](k) + floors[r - 1][m](k));
+  };
+  int found = 0;
+  double ratio[2] = {0, 0};
+  int last_row = -1;
+  for (int r = rows - 1; r >= std::max(first_row, m) + 2 && found < 2; --r) {
+    if (!isMeaningful(r) || !isMeaningful(r - 1)) continue;
+    ratio[found] = std::abs(difference(r)) / std::abs(difference(r - 1));
+    if (found == 0) last_row = r;
+    ++found;
+  }
+  if (found < 2 || (ratio[0] <= ratio_limit && ratio[1] <= ratio_limit)) return false;
+  const double rho = std::min(std::max(ratio[0], ratio[1]), o.max_tail_ratio);
+  const double tail = std::abs(difference(last_row)) * rho / (1 - rho);
+  error =
+      std::max(error, o.safety_factor * (std::abs(kept_value - tableau[last_row][m](k)) + tail));
+  return true;
+}
+
+// The tableau of one derivative: entries A(i, j), their spreads (error estimates from the
+// neighbours known while building) and rounding floors, and g(h_i) + g(-h_i) per row.
+struct Tableau {
+  std::vector<std::vector<Eigen::ArrayXd>> entries;  // [i][j], j <= i
+  std::vector<std::vector<Eigen::ArrayXd>> spread;   // [i][j]; j = 0: infinite
+  std::vector<std::vector<Eigen::ArrayXd>> floors;   // [i][j]
+  std::vector<Eigen::ArrayXd> sums;                  // [i]
+  int evaluations = 0;
+  int getRows() const { return static_cast<int>(entries.size()); }
+};
+
+Tableau buildTableau(const Path& path, double initial_step, double step_noise,
+                     const RichardsonOptions& o) {
+  const double c = o.step_ratio;
+  const double c2 = c * c;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Noise gain of column j: A(i, j) = (f A(i, j-1) - A(i-1, j-1)) / (f - 1), f = c^(2j).
+  std::vector<double> gain(o.max_levels, 1.0);
+  for (int j = 1; j < o.max_levels; ++j) {
+    const double f = std::pow(c2, j);
+    gain[j] = gain[j - 1] * (f + 1) / (f - 1);
+  }
+  Tableau t;
+  Eigen::Index n = -1;
+  Eigen::ArrayXd running_best;  // best max(spread, floor) so far, for stopping only
+  double h = initial_step;
+  for (int i = 0; i < o.max_levels; ++i, h /= c) {
+    const FieldValue plus = path(h);
+    const FieldValue minus = path(-h);
+    t.evaluations += 2;
+    if (i == 0) {
+      n = plus.value.size();
+      running_best = Eigen::ArrayXd::Constant(n, inf);
+    }
+    if (plus.value.size() != n || minus.value.size() != n) {
+      throw std::invalid_argument("calcRichardsonDerivative: path value changed size");
+    }
+    const Eigen::ArrayXd a0 = (plus.value - minus.value).array() / (2 * h);
+    const Eigen::ArrayXd noise =
+        (getErrorOrZero(plus, n) + getErrorOrZero(minus, n) +
+         o.relative_noise * (plus.value.array().abs() + minus.value.array().abs())) /
+            (2 * h) +
+        a0.abs() * (step_noise / h);
+    t.entries.push_back({a0});
+    t.spread.push_back({Eigen::ArrayXd::Constant(n, inf)});
+    t.floors.push_back({noise});
+    t.sums.push_back(plus.value.array() + minus.value.array());
+
+    Eigen::ArrayXd floor_max = noise;  // max of the column-0 floors an entry is built from
+    double f = 1;
+    for (int j = 1; j <= i; ++j) {
+      f *= c2;
+      const auto& row = t.entries[i];
+      const auto& up = t.entries[i - 1];
+      const Eigen::ArrayXd a = (f * row[j - 1] - up[j - 1]) / (f - 1);
+      floor_max = floor_max.max(t.floors[i - j][0]);
+      // Ridders' estimate (distance to the two entries a is built from), widened by the
+      // distance to the same-order entry one row up (and, at selection, one row down).
+      Eigen::ArrayXd e = (a - row[j - 1]).abs().max((a - up[j - 1]).abs());
+      if (j <= i - 1) e = e.max((a - up[j]).abs());
+      running_best = running_best.min(e.max(gain[j] * floor_max));
+      t.entries[i].push_back(a);
+      t.spread[i].push_back(e);
+      t.floors[i].push_back(gain[j] * floor_max);
+    }
+
+    if (i >= 1 && i + 1 >= o.min_levels) {
+      // Ridders stops when the highest order gets worse; that only means rounding when
+      // rounding can explain it. Otherwise (a kink inside the steps) smaller steps may help.
+      const Eigen::ArrayXd diagonal = (t.entries[i][i] - t.entries[i - 1][i - 1]).abs();
+      const Eigen::ArrayXd& diagonal_floor = t.floors[i][i];
+      bool all_done = true;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const bool diverging = diagonal(k) >= o.divergence_factor * running_best(k) &&
+                               diagonal(k) <= o.noise_margin * diagonal_floor(k);
+        const bool converged =
+            running_best(k) <=
+            o.absolute_tolerance + o.relative_tolerance * std::abs(t.entries[i][i](k));
+        all_done = all_done && (diverging || converged);
+      }
+      if (all_done) break;
+    }
+  }
+  return t;
+}
+
+// The entry kept for one component, with its metric parts.
+struct Selection {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double metric = std::numeric_limits<double>::infinity();
+  double spread = std::numeric_limits<double>::infinity();
+  double floor = 0;
+  int row = 0;
+  int column = 0;
+};
+
+// Per component, the entry with the smallest max(spread, floor, distance to the same-order
+// entry one row down).
+std::vector<Selection> selectEntries(const Tableau& t) {
+  const int rows = t.getRows();
+  const Eigen::Index n = t.entries[0][0].size();
+  std::vector<Selection> out(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out[k].value = t.entries[rows - 1][0](k);
+    out[k].row = rows - 1;
+  }
+  for (int i = 1; i < rows; ++i) {
+    for (int j = 1; j <= i; ++j) {
+      Eigen::ArrayXd e = t.spread[i][j];
+      if (i + 1 < rows) e = e.max((t.entries[i + 1][j] - t.entries[i][j]).abs());
+      const Eigen::ArrayXd metric = e.max(t.floors[i][j]);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        if (metric(k) < out[k].metric) {
+          out[k] = Selection{t.entries[i][j](k), metric(k), e(k), t.floors[i][j](k), i, j};
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// One-sided gaps |D+ - D-| ~ |g(h) - 2 g(0) + g(-h)| / h, from one more evaluation g(0).
+// Smooth: the gap falls like h. A kink inside the stencil: it tends to a constant (a jump of
+// g') or to about 4 d |jump of g''| (a jump of g'' at distance d < h). Returns the gap at the
+// finest step (plus its floor) and, per component, whether the last three rows show a kink.
+Eigen::ArrayXd calcOneSidedGap(const Path& path, const Tableau& t, double initial_step,
+                               const RichardsonOptions& o, std::vector<bool>& kink_in_stencil,
+                               int& evaluations) {
+  const int rows = t.getRows();
+  const Eigen::Index n = t.entries[0][0].size();
+  const FieldValue center = path(0.0);
+  evaluations += 1;
+  if (center.value.size() != n) {
+    throw std::invalid_argument("calcRichardsonDerivative: path value changed size");
+  }
+  std::vector<Eigen::ArrayXd> gaps(rows), gap_floors(rows);
+  for (int i = 0; i < rows; ++i) {
+    const double h_i = initial_step / std::pow(o.step_ratio, i);
+    gaps[i] = (t.sums[i] - 2 * center.value.array()).abs() / h_i;
+    gap_floors[i] = 2 * t.floors[i][0] + 2 * getErrorOrZero(center, n) / h_i +
+                    2 * o.relative_noise * center.value.array().abs() / h_i;
+  }
+  const double constant_limit = std::pow(o.step_ratio, -0.5);
+  kink_in_stencil.assign(n, false);
+  for (Eigen::Index k = 0; k < n && rows >= 3; ++k) {
+    bool clear = true;
+    for (int i = rows - 3; i < rows; ++i) {
+      clear = clear && gaps[i](k) > o.noise_margin * gap_floors[i](k);
+    }
+    kink_in_stencil[k] = clear && gaps[rows - 1](k) > constant_limit * gaps[rows - 2](k) &&
+                         gaps[rows - 2](k) > constant_limit * gaps[rows - 3](k);
+  }
+  return gaps[rows - 1] + gap_floors[rows - 1];
+}
+
+}  // namespace
+
+VectorEstimate calcRichardsonDerivative(const Path& path, double initial_step, double step_noise,
+                                        const RichardsonOptions& o) {
+  checkOptions(initial_step, step_noise, o);
+  const Tableau t = buildTableau(path, initial_step, step_noise, o);
+  const std::vector<Selection> kept = selectEntries(t);
+  const Eigen::Index n = static_cast<Eigen::Index>(kept.size());
+  VectorEstimate out;
+  out.field_evaluations = t.evaluations;
+
+  Eigen::ArrayXd gap = Eigen::ArrayXd::Zero(n);
+  std::vector<bool> kink_in_stencil(n, false);
+  if (o.include_one_sided_gap) {
+    gap = calcOneSidedGap(path, t, initial_step, o, kink_in_stencil, out.field_evaluations);
+  }
+
+  const int rows = t.getRows();
+  out.value.resize(n);
+  out.error.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Selection& s = kept[k];
+    double error = std::isfinite(s.metric) ? std::max(o.safety_factor * s.spread, s.floor)
+                                           : std::numeric_limits<double>::infinity();
+    // The column below the chosen one, but low enough to hold two ratios (four rows).
+    const int column = std::max(0, std::min(s.column - 1, rows - 4));
+    const int first_row = std::max(0, std::min(s.row - s.column, s.row - 3));
+    const bool low_order =
+        applyLowOrderTest(t.entries, t.floors, first_row, column, k, s.value, o, error);
+    if (low_order || kink_in_stencil[k]) {
+      ++out.low_order_entries;
+      error += gap(k);
+    }
+    out.value(k) = s.value;
+    out.error(k) = error;
+  }
+  return out;
+}
+
+}  // namespace flapbody::averaging
