@@ -353,6 +353,15 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       const std::string where = "link " + quote(n) + " <inertial>";
       if (!std::isfinite(id.mass) || id.mass < 0)
         throw ModelError(file, where, "mass " + formatNumber(id.mass) + " kg is negative or not finite");
+      if (id.mass == 0) {
+        for (double v : id.inertia)
+          if (v != 0)
+            throw ModelError(file, where,
+                             "mass 0 kg with a non-zero inertia (ixx..izz = " +
+                                 formatNumber(id.inertia[0]) + " " + formatNumber(id.inertia[1]) +
+                                 " " + formatNumber(id.inertia[2]) +
+                                 "): a massless link must have zero inertia");
+      }
       const std::string why = checkInertiaPhysical(id.inertia);
       if (!why.empty()) throw ModelError(file, where, why);
       ld.inertial = id;
