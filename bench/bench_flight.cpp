@@ -41,6 +41,22 @@ void realizeAcceleration(benchmark::State& st, bool aero) {
 void BM_RealizeAcceleration_WithAero(benchmark::State& st) { realizeAcceleration(st, true); }
 void BM_RealizeAcceleration_WithoutAero(benchmark::State& st) { realizeAcceleration(st, false); }
 
+// A stroke flip is a Time-stage change (discrete sign variable + prescribe()), not the
+// Instance-stage change of lockAt() (SIMBODY_ON_DEBIAN item 8): compare with a realize
+// after a plain q change above.
+void BM_StrokeFlipAndRealize(benchmark::State& st) {
+  const flapbody::FlapModel model = buildHawkmoth(true);
+  SimTK::State s = model.getDefaultState();
+  int sign = 1;
+  for (auto _ : st) {
+    sign = -sign;
+    model.setStrokeSign(s, 0, sign);
+    model.setStrokeSign(s, 1, sign);
+    model.getSystem().realize(s, SimTK::Stage::Acceleration);
+    benchmark::DoNotOptimize(s.getUDot()[0]);
+  }
+}
+
 void simulateOneSecond(benchmark::State& st, const std::vector<std::string>& fix) {
   const flapbody::FlapModel model = buildHawkmoth(true, fix);
   const SimTK::State s0 = flapbody::makeInitialState(model, flapbody::InitialCondition::Harmonic);
@@ -67,6 +83,7 @@ void BM_OneSecondFlight_Tethered(benchmark::State& st) {
 
 BENCHMARK(BM_RealizeAcceleration_WithAero);
 BENCHMARK(BM_RealizeAcceleration_WithoutAero);
+BENCHMARK(BM_StrokeFlipAndRealize);
 BENCHMARK(BM_OneSecondFlight_Free)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OneSecondFlight_Tethered)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
