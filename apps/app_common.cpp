@@ -11,8 +11,7 @@
 
 namespace flapbody::app {
 
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write) {
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -35,7 +34,8 @@ void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 void Progress::update(double done, double total) {
   const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;
   if (pct == last_percent_) return;
-  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() < 1.0) return;
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() < 1.0)
+    return;
   last_percent_ = pct;
   if (::isatty(STDERR_FILENO))
     std::cerr << "\r" << what_ << ": " << pct << " %" << std::flush;
@@ -60,7 +60,8 @@ bool parseAmplitude(const std::string& text, double& value) {
     value = std::stod(text, &used);
     if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
   } catch (const std::exception&) {
-    throw std::invalid_argument("--U: '" + text + "' is neither a number (N m per wing) nor 'eq19'");
+    throw std::invalid_argument("--U: '" + text +
+                                "' is neither a number (N m per wing) nor 'eq19'");
   }
   return false;
 }

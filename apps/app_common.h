@@ -24,13 +24,13 @@ void printJson(const nlohmann::json& j);
 /// A progress line on stderr (rewritten in place on a terminal, every 10 % otherwise),
 /// shown only once the work has run for a second: short runs stay quiet.
 class Progress {
-public:
+ public:
   explicit Progress(std::string what)
       : what_(std::move(what)), start_(std::chrono::steady_clock::now()) {}
   void update(double done, double total);
   void finish();
 
-private:
+ private:
   std::string what_;
   std::chrono::steady_clock::time_point start_;
   int last_percent_ = -1, last_decile_ = -1;

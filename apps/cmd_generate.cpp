@@ -24,8 +24,12 @@ void run(const GenerateOptions& o) {
   FlapModel::build(d);
   writeFileAtomically(o.out, [&](std::ostream& out) { out << urdf; });
   if (o.json) {
-    printJson({{"morphology", o.morphology}, {"out", o.out}, {"name", d.name},
-               {"links", d.links.size()}, {"joints", d.joints.size()}, {"wings", d.wings.size()}});
+    printJson({{"morphology", o.morphology},
+               {"out", o.out},
+               {"name", d.name},
+               {"links", d.links.size()},
+               {"joints", d.joints.size()},
+               {"wings", d.wings.size()}});
   } else {
     std::cout << "wrote " << o.out << " (" << d.name << ": " << d.links.size() << " links, "
               << d.joints.size() << " joints, " << d.wings.size() << " wings)\n";
@@ -36,8 +40,10 @@ void run(const GenerateOptions& o) {
 
 void registerGenerate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
-  CLI::App* sub = app.add_subcommand("generate", "Generate a URDF model from a morphology JSON file");
-  sub->add_option("MORPHOLOGY", o->morphology, "morphology JSON (see docs/MORPHOLOGY.md)")->required();
+  CLI::App* sub =
+      app.add_subcommand("generate", "Generate a URDF model from a morphology JSON file");
+  sub->add_option("MORPHOLOGY", o->morphology, "morphology JSON (see docs/MORPHOLOGY.md)")
+      ->required();
   sub->add_option("-o,--out", o->out, "URDF file to write")->required();
   sub->add_flag("--json", o->json, "print JSON");
   sub->callback([o] { run(*o); });

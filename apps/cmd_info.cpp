@@ -55,8 +55,11 @@ void run(const InfoOptions& o) {
   for (const auto& l : d.links) j["links"].push_back(linkJson(l));
   j["joints"] = nlohmann::json::array();
   for (const auto& jd : d.joints)
-    j["joints"].push_back({{"name", jd.name}, {"type", toString(jd.type)}, {"parent", jd.parent},
-                           {"child", jd.child}, {"axis", jd.axis}});
+    j["joints"].push_back({{"name", jd.name},
+                           {"type", toString(jd.type)},
+                           {"parent", jd.parent},
+                           {"child", jd.child},
+                           {"axis", jd.axis}});
   j["actuated"] = model.getActuatedNames();
   j["m_v"] = h.m_v;
   j["wings"] = nlohmann::json::array();
@@ -116,8 +119,8 @@ void run(const InfoOptions& o) {
     out << "wings (both): I_11 = " << h.I_11 << " m^3, I_21 = " << h.I_21
         << " m^4, I_31 = " << h.I_31 << " m^5\n";
     out << "lift slope C_La = " << h.lift_slope << " /rad (AR = " << h.aspect_ratio << ")\n";
-    out << "flapping inertia I_F = " << h.I_F << " kg m^2 (model; lumped plate I_x sin^2 + I_z cos^2 = "
-        << h.I_F_lumped << ")\n";
+    out << "flapping inertia I_F = " << h.I_F
+        << " kg m^2 (model; lumped plate I_x sin^2 + I_z cos^2 = " << h.I_F_lumped << ")\n";
     out << "k_L = " << h.k_L << " /rad^2 at alpha_m = " << h.alpha_m * 180 / M_PI << " deg\n";
     out << "eq. 19 trim: U = " << h.U_trim_eq19 << " N m per wing (" << h.U_trim_eq19_total
         << " N m total, the paper's U)\n";

@@ -33,8 +33,8 @@ void writeCsv(std::ostream& out, const SimulationResult& r) {
   for (const auto& w : r.wing_names) out << ",eta_" << w;
   out << ",tau";
   for (const auto& w : r.wing_names)
-    out << ",Fx_" << w << ",Fy_" << w << ",Fz_" << w << ",lift_" << w << ",drag_" << w
-        << ",normal_" << w << ",cop_" << w << ",flap_moment_" << w;
+    out << ",Fx_" << w << ",Fy_" << w << ",Fz_" << w << ",lift_" << w << ",drag_" << w << ",normal_"
+        << w << ",cop_" << w << ",flap_moment_" << w;
   out << "\n";
   for (const auto& s : r.samples) {
     out << s.time;
@@ -66,7 +66,8 @@ nlohmann::json cycleJson(const CycleSummary& c) {
 }
 
 void run(const SimulateOptions& o) {
-  if (!(o.cycles > 0)) throw std::invalid_argument("--cycles must be > 0 (got " + std::to_string(o.cycles) + ")");
+  if (!(o.cycles > 0))
+    throw std::invalid_argument("--cycles must be > 0 (got " + std::to_string(o.cycles) + ")");
   if (o.init != "harmonic" && o.init != "rest")
     throw std::invalid_argument("--init must be 'harmonic' or 'rest' (got '" + o.init + "')");
   BuildOptions bo;
@@ -79,7 +80,8 @@ void run(const SimulateOptions& o) {
   }
   FlapModel model = loadModel(o.model, bo);
   if (model.getActuated().empty())
-    throw std::invalid_argument(o.model + ": the model has no actuated joint (<flapbody:stroke actuated=...>)");
+    throw std::invalid_argument(
+        o.model + ": the model has no actuated joint (<flapbody:stroke actuated=...>)");
   const HoverFigures h = calcHoverFigures(model);
   // Without --U: the model's own amplitude attribute, else the eq.-19 trim torque.
   if (o.amplitude.empty() && !model.getDescription().stroke->amplitude) eq19 = true;
@@ -99,7 +101,8 @@ void run(const SimulateOptions& o) {
   so.progress = [&](double t, double t_end) { progress.update(t, t_end); };
   const auto t_start = std::chrono::steady_clock::now();
   const SimulationResult r = simulate(model, s0, so);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
   std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
             << std::setprecision(3) << wall << " s wall time\n";
@@ -156,12 +159,15 @@ void run(const SimulateOptions& o) {
           << " deg about a mean of " << w.mean * 180 / M_PI << " deg; mean lift " << w.mean_lift
           << " N; mean aerodynamic flap moment " << w.mean_flap_moment << " N m\n";
     if (h.available)
-      out << "  predicted amplitude (eq. 19, sqrt(2g/k_L)/omega): " << h.flap_amplitude * 180 / M_PI << " deg\n";
-    out << "  cycle-mean vertical aerodynamic force " << last->mean_vertical_force << " N, weight m_v g "
-        << last->weight << " N (ratio " << last->mean_vertical_force / last->weight << ")\n";
+      out << "  predicted amplitude (eq. 19, sqrt(2g/k_L)/omega): " << h.flap_amplitude * 180 / M_PI
+          << " deg\n";
+    out << "  cycle-mean vertical aerodynamic force " << last->mean_vertical_force
+        << " N, weight m_v g " << last->weight << " N (ratio "
+        << last->mean_vertical_force / last->weight << ")\n";
     out << "  net climb per cycle " << last->climb * 1e3 << " mm\n";
   }
-  out << "stroke reversals: " << r.reversals << " (" << r.reversals / o.cycles << " per cycle, all wings)\n";
+  out << "stroke reversals: " << r.reversals << " (" << r.reversals / o.cycles
+      << " per cycle, all wings)\n";
   if (!o.out.empty()) out << "time history: " << o.out << "\n";
   std::cout << out.str();
 }
@@ -170,10 +176,13 @@ void run(const SimulateOptions& o) {
 
 void registerSimulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* sub = app.add_subcommand("simulate", "Simulate flapping flight with quasi-steady aerodynamics");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "Simulate flapping flight with quasi-steady aerodynamics");
   sub->add_option("MODEL", o->model, "model file (URDF + flapbody extension)")->required();
   sub->add_option("--cycles", o->cycles, "duration in wingbeats")->required();
-  sub->add_option("--U", o->amplitude, "input amplitude per wing [N m], or 'eq19' (the trim law; the default unless the model gives <flapbody:stroke amplitude>)");
+  sub->add_option("--U", o->amplitude,
+                  "input amplitude per wing [N m], or 'eq19' (the trim law; the default unless the "
+                  "model gives <flapbody:stroke amplitude>)");
   sub->add_option("--init", o->init, "initial condition: harmonic (symmetric flap) or rest");
   sub->add_option("--fix", o->fix, "joints held at q = 0 (e.g. heave body_pitch: tethered)");
   sub->add_option("--accuracy", o->accuracy, "integrator accuracy (default 1e-6)");

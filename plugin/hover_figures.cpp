@@ -44,8 +44,8 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
     const double m_areal = wing.mass / p.getArea();
     const double x0 = wing.description->pitch_axis;
     const double Ix = m_areal * 0.5 * p.calcChordMoment(2, 1);
-    const double Iy = m_areal * (std::pow(x0, 3) + std::pow(1 - x0, 3)) / 3.0 * 0.5 *
-                      p.calcChordMoment(0, 3);
+    const double Iy =
+        m_areal * (std::pow(x0, 3) + std::pow(1 - x0, 3)) / 3.0 * 0.5 * p.calcChordMoment(0, 3);
     h.I_x += Ix;
     h.I_y += Iy;
   }

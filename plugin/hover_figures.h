@@ -2,7 +2,8 @@
 // The hover figures of a model in the paper's lumped quantities (Part II, Section IV.A and
 // Appendix A): chord moments I_kl of both wings, the lift slope C_La, the flapping inertia
 // I_F, the vehicle mass m_v, k_L and the first-order-averaging trim law (eq. 19)
-//   U_trim = sqrt(2 g I_F^2 omega^2 / k_L),  k_L = rho C_La I_21 sin(alpha_m) cos(alpha_m) / (2 m_v)
+//   U_trim = sqrt(2 g I_F^2 omega^2 / k_L),  k_L = rho C_La I_21 sin(alpha_m) cos(alpha_m) / (2
+//   m_v)
 // (U_trim is the total over both wings; per actuated joint it is divided by their number),
 // and the flapping-rate amplitude it produces, sqrt(2 g / k_L).
 //
@@ -19,21 +20,21 @@
 namespace flapbody {
 
 struct HoverFigures {
-  bool available = false;     ///< false: the model has no wings or no stroke
+  bool available = false;  ///< false: the model has no wings or no stroke
   int num_wings = 0;
-  double I_11 = 0, I_21 = 0, I_31 = 0;  ///< both wings [m^3], [m^4], [m^5]
-  double I_12 = 0, I_22 = 0, I_13 = 0;  ///< both wings
-  double lift_slope = 0;      ///< C_La of the first wing [1/rad]
-  double aspect_ratio = 0;    ///< of the first wing
-  double I_F = 0;             ///< flapping inertia from the model, all wings [kg m^2]
+  double I_11 = 0, I_21 = 0, I_31 = 0;      ///< both wings [m^3], [m^4], [m^5]
+  double I_12 = 0, I_22 = 0, I_13 = 0;      ///< both wings
+  double lift_slope = 0;                    ///< C_La of the first wing [1/rad]
+  double aspect_ratio = 0;                  ///< of the first wing
+  double I_F = 0;                           ///< flapping inertia from the model, all wings [kg m^2]
   double I_x = 0, I_y = 0, I_F_lumped = 0;  ///< the paper's lumped plate quantities, all wings
-  double m_v = 0;             ///< vehicle mass [kg]
-  double alpha_m = 0;         ///< [rad]
-  double omega = 0;           ///< [rad/s]
+  double m_v = 0;                           ///< vehicle mass [kg]
+  double alpha_m = 0;                       ///< [rad]
+  double omega = 0;                         ///< [rad/s]
   double gravity = 0, air_density = 0;
-  double k_L = 0;             ///< [1/rad^2]
+  double k_L = 0;                  ///< [1/rad^2]
   double flap_rate_amplitude = 0;  ///< sqrt(2 g / k_L) [rad/s]
-  double flap_amplitude = 0;  ///< flap_rate_amplitude / omega [rad]
+  double flap_amplitude = 0;       ///< flap_rate_amplitude / omega [rad]
   double U_trim_eq19_total = 0;    ///< [N m], all actuated joints together (paper's U)
   double U_trim_eq19 = 0;          ///< per actuated joint [N m]
   int num_actuated = 0;

@@ -17,11 +17,11 @@ namespace flapbody {
 /// The periodic input, in SI units. omega in rad/s; torques in N m per actuated joint.
 struct InputSettings {
   double omega = 0;
-  double amplitude = 0;                 ///< U
-  double bias = 0;                      ///< tau_0
-  std::vector<double> harmonics_cos;    ///< a_k, k = 1..
-  std::vector<double> harmonics_sin;    ///< b_k, k = 1..
-  bool override_active = false;         ///< true: tau = override_value for all t
+  double amplitude = 0;               ///< U
+  double bias = 0;                    ///< tau_0
+  std::vector<double> harmonics_cos;  ///< a_k, k = 1..
+  std::vector<double> harmonics_sin;  ///< b_k, k = 1..
+  bool override_active = false;       ///< true: tau = override_value for all t
   double override_value = 0;
 
   /// tau(t) [N m], honouring the override.
@@ -33,7 +33,7 @@ struct InputSettings {
 /// Force::Custom implementation applying tau(t) as a mobility force on each actuated
 /// 1-DOF mobilizer. Owned by Simbody through its Force::Custom handle.
 class InputTorqueImpl : public SimTK::Force::Custom::Implementation {
-public:
+ public:
   InputTorqueImpl(const SimTK::GeneralForceSubsystem& forces,
                   std::vector<SimTK::MobilizedBodyIndex> actuated, InputSettings defaults);
 
@@ -47,7 +47,7 @@ public:
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
   void realizeTopology(SimTK::State& s) const override;
 
-private:
+ private:
   const SimTK::GeneralForceSubsystem& forces_;
   std::vector<SimTK::MobilizedBodyIndex> actuated_;
   InputSettings defaults_;

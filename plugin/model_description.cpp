@@ -16,12 +16,18 @@ namespace flapbody {
 
 const char* toString(JointType type) {
   switch (type) {
-    case JointType::Fixed: return "fixed";
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Planar: return "planar";
-    case JointType::Floating: return "floating";
+    case JointType::Fixed:
+      return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Planar:
+      return "planar";
+    case JointType::Floating:
+      return "floating";
   }
   return "unknown";
 }
@@ -87,15 +93,16 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 /// Reads the flapbody extension elements with error messages naming element + attribute.
 class ExtensionReader {
-public:
+ public:
   ExtensionReader(const std::string& file, const tinyxml2::XMLElement* e, std::string label)
       : file_(file), e_(e), label_(std::move(label)) {}
 
   bool has(const char* attr) const { return e_->Attribute(attr) != nullptr; }
 
   [[noreturn]] void fail(const char* attr, const std::string& what) const {
-    throw ModelError(file_, label_ + (attr ? std::string(" attribute ") + attr : "") +
-                                " (line " + std::to_string(e_->GetLineNum()) + ")",
+    throw ModelError(file_,
+                     label_ + (attr ? std::string(" attribute ") + attr : "") + " (line " +
+                         std::to_string(e_->GetLineNum()) + ")",
                      what);
   }
 
@@ -158,7 +165,7 @@ public:
     return d;
   }
 
-private:
+ private:
   std::string file_;
   const tinyxml2::XMLElement* e_;
   std::string label_;
@@ -226,7 +233,8 @@ void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
       if (!(w.r2_hat > w.r1_hat && w.r2_hat < 1))
         r.fail("r2_hat", "value " + formatNumber(w.r2_hat) + " must satisfy r1_hat (" +
                              formatNumber(w.r1_hat) + ") < r2_hat < 1");
-      const double bracket = w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
+      const double bracket =
+          w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
       if (!(bracket > 0))
         r.fail("r2_hat", "value " + formatNumber(w.r2_hat) +
                              " too large for r1_hat: the Beta chord parameters are not positive");
@@ -239,7 +247,8 @@ void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
       }
       const double nodes = r.getDouble("quadrature_nodes", 40.0);
       if (!(nodes >= 3 && nodes <= 1000 && nodes == std::floor(nodes)))
-        r.fail("quadrature_nodes", "value " + formatNumber(nodes) + " must be an integer in [3, 1000]");
+        r.fail("quadrature_nodes",
+               "value " + formatNumber(nodes) + " must be an integer in [3, 1000]");
       w.quadrature_nodes = static_cast<int>(nodes);
       d.wings.push_back(w);
     } else {
@@ -282,7 +291,8 @@ void checkExtensionAgainstTree(ModelDescription& d) {
     for (const auto& a : d.stroke->actuated) {
       const JointDescription* j = d.findJoint(a);
       if (!j)
-        throw ModelError(d.file, "<flapbody:stroke> attribute actuated", "no joint named " + quote(a));
+        throw ModelError(d.file, "<flapbody:stroke> attribute actuated",
+                         "no joint named " + quote(a));
       if (!isOneDof(j->type))
         throw ModelError(d.file, "<flapbody:stroke> attribute actuated",
                          "joint " + quote(a) + " is " + toString(j->type) + ", not 1-DOF");
@@ -311,13 +321,16 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
   std::set<std::string> link_names;
   for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const char* n = l->Attribute("name");
-    if (!n) throw ModelError(file, "<link> (line " + std::to_string(l->GetLineNum()) + ")", "has no name");
+    if (!n)
+      throw ModelError(file, "<link> (line " + std::to_string(l->GetLineNum()) + ")",
+                       "has no name");
     if (!link_names.insert(n).second) throw ModelError(file, "link " + quote(n), "defined twice");
   }
   std::vector<std::string> joint_order;
   for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* n = j->Attribute("name");
-    const std::string where = "joint " + quote(n ? n : "?") + " (line " + std::to_string(j->GetLineNum()) + ")";
+    const std::string where =
+        "joint " + quote(n ? n : "?") + " (line " + std::to_string(j->GetLineNum()) + ")";
     if (!n) throw ModelError(file, where, "has no name");
     const char* type = j->Attribute("type");
     if (!type) throw ModelError(file, where, "has no type");
@@ -330,12 +343,14 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     }
     const std::string t = type;
     if ((t == "revolute" || t == "prismatic") && !j->FirstChildElement("limit"))
-      throw ModelError(file, where, "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
+      throw ModelError(file, where,
+                       "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
     joint_order.push_back(n);
   }
 
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model) throw ModelError(file, "URDF", "urdfdom rejected the model (its reason is printed above)");
+  if (!model)
+    throw ModelError(file, "URDF", "urdfdom rejected the model (its reason is printed above)");
   d.name = model->getName();
   d.root_link = model->getRoot() ? model->getRoot()->name : "";
 
@@ -352,15 +367,16 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       id.inertia = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
       const std::string where = "link " + quote(n) + " <inertial>";
       if (!std::isfinite(id.mass) || id.mass < 0)
-        throw ModelError(file, where, "mass " + formatNumber(id.mass) + " kg is negative or not finite");
+        throw ModelError(file, where,
+                         "mass " + formatNumber(id.mass) + " kg is negative or not finite");
       if (id.mass == 0) {
         for (double v : id.inertia)
           if (v != 0)
-            throw ModelError(file, where,
-                             "mass 0 kg with a non-zero inertia (ixx..izz = " +
-                                 formatNumber(id.inertia[0]) + " " + formatNumber(id.inertia[1]) +
-                                 " " + formatNumber(id.inertia[2]) +
-                                 "): a massless link must have zero inertia");
+            throw ModelError(
+                file, where,
+                "mass 0 kg with a non-zero inertia (ixx..izz = " + formatNumber(id.inertia[0]) +
+                    " " + formatNumber(id.inertia[1]) + " " + formatNumber(id.inertia[2]) +
+                    "): a massless link must have zero inertia");
       }
       const std::string why = checkInertiaPhysical(id.inertia);
       if (!why.empty()) throw ModelError(file, where, why);
@@ -376,13 +392,26 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     jd.child = j->child_link_name;
     jd.origin = toPose(j->parent_to_joint_origin_transform);
     switch (j->type) {
-      case urdf::Joint::FIXED: jd.type = JointType::Fixed; break;
-      case urdf::Joint::REVOLUTE: jd.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: jd.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: jd.type = JointType::Prismatic; break;
-      case urdf::Joint::PLANAR: jd.type = JointType::Planar; break;
-      case urdf::Joint::FLOATING: jd.type = JointType::Floating; break;
-      default: throw ModelError(file, "joint " + quote(n), "unsupported joint type");
+      case urdf::Joint::FIXED:
+        jd.type = JointType::Fixed;
+        break;
+      case urdf::Joint::REVOLUTE:
+        jd.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        jd.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        jd.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::PLANAR:
+        jd.type = JointType::Planar;
+        break;
+      case urdf::Joint::FLOATING:
+        jd.type = JointType::Floating;
+        break;
+      default:
+        throw ModelError(file, "joint " + quote(n), "unsupported joint type");
     }
     const double ax = j->axis.x, ay = j->axis.y, az = j->axis.z;
     const double norm = std::sqrt(ax * ax + ay * ay + az * az);
@@ -399,7 +428,8 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       jd.lower = j->limits->lower;
       jd.upper = j->limits->upper;
     }
-    for (const auto* je = robot->FirstChildElement("joint"); je; je = je->NextSiblingElement("joint"))
+    for (const auto* je = robot->FirstChildElement("joint"); je;
+         je = je->NextSiblingElement("joint"))
       if (n == je->Attribute("name")) jd.line = je->GetLineNum();
     d.joints.push_back(jd);
   }

@@ -29,10 +29,10 @@ struct PoseDescription {
 };
 
 struct InertialDescription {
-  double mass = 0;                          ///< [kg]
-  PoseDescription origin;                   ///< centre of mass frame in the link frame
+  double mass = 0;                                  ///< [kg]
+  PoseDescription origin;                           ///< centre of mass frame in the link frame
   std::array<double, 6> inertia{0, 0, 0, 0, 0, 0};  ///< ixx, iyy, izz, ixy, ixz, iyz [kg m^2]
-                                            ///< about the COM, in the inertial frame
+                                                    ///< about the COM, in the inertial frame
 };
 
 struct LinkDescription {
@@ -44,29 +44,29 @@ struct JointDescription {
   std::string name;
   JointType type = JointType::Fixed;
   std::string parent, child;
-  PoseDescription origin;                 ///< joint frame (= child frame at q = 0) in parent
-  std::array<double, 3> axis{1, 0, 0};    ///< unit axis in the joint frame (normalized on read)
-  double lower = 0, upper = 0;            ///< limits of revolute/prismatic joints
-  int line = 0;                           ///< line in the file, for messages
+  PoseDescription origin;               ///< joint frame (= child frame at q = 0) in parent
+  std::array<double, 3> axis{1, 0, 0};  ///< unit axis in the joint frame (normalized on read)
+  double lower = 0, upper = 0;          ///< limits of revolute/prismatic joints
+  int line = 0;                         ///< line in the file, for messages
 };
 
 struct EnvironmentDescription {
-  double gravity = 9.81;                  ///< [m/s^2], along -z of the world frame
-  double air_density = 1.225;             ///< [kg/m^3]
-  std::array<double, 3> wind{0, 0, 0};    ///< [m/s], world frame
+  double gravity = 9.81;                ///< [m/s^2], along -z of the world frame
+  double air_density = 1.225;           ///< [kg/m^3]
+  std::array<double, 3> wind{0, 0, 0};  ///< [m/s], world frame
 };
 
 /// The periodic input on the actuated joints:
 /// tau(t) = bias + U cos(omega t) + sum_k (a_k cos k omega t + b_k sin k omega t).
 struct StrokeDescription {
-  double frequency = 0;                   ///< f [Hz]
-  double alpha_m = 0.5235987755982988;    ///< mean angle of attack [rad] (30 deg)
-  std::vector<std::string> actuated;      ///< 1-DOF joints receiving tau
-  std::optional<double> amplitude;        ///< default U per joint [N m]
-  double bias = 0;                        ///< tau_0 [N m]
-  std::vector<double> harmonics_cos;      ///< a_1, a_2, ... [N m]
-  std::vector<double> harmonics_sin;      ///< b_1, b_2, ... [N m]
-  double getOmega() const;                ///< 2 pi f [rad/s]
+  double frequency = 0;                 ///< f [Hz]
+  double alpha_m = 0.5235987755982988;  ///< mean angle of attack [rad] (30 deg)
+  std::vector<std::string> actuated;    ///< 1-DOF joints receiving tau
+  std::optional<double> amplitude;      ///< default U per joint [N m]
+  double bias = 0;                      ///< tau_0 [N m]
+  std::vector<double> harmonics_cos;    ///< a_1, a_2, ... [N m]
+  std::vector<double> harmonics_sin;    ///< b_1, b_2, ... [N m]
+  double getOmega() const;              ///< 2 pi f [rad/s]
 };
 
 enum class PitchSchedule { Reversal, Free };
@@ -75,23 +75,23 @@ struct WingDescription {
   std::string name;
   std::string link, flap_joint, pitch_joint;
   PitchSchedule schedule = PitchSchedule::Reversal;
-  double length = 0;                      ///< R [m]
-  double area = 0;                        ///< S of this wing [m^2]
+  double length = 0;  ///< R [m]
+  double area = 0;    ///< S of this wing [m^2]
   double r1_hat = 0, r2_hat = 0;
-  double pitch_axis = 0.25;               ///< x0, chord fraction behind the leading edge
-  double velocity_point = 0.75;           ///< chord fraction of the point whose velocity counts
-  double force_point = 0.25;              ///< chord fraction where the strip force acts
-  double lift_slope = 0;                  ///< C_La [1/rad] (lifting line if not given)
+  double pitch_axis = 0.25;      ///< x0, chord fraction behind the leading edge
+  double velocity_point = 0.75;  ///< chord fraction of the point whose velocity counts
+  double force_point = 0.25;     ///< chord fraction where the strip force acts
+  double lift_slope = 0;         ///< C_La [1/rad] (lifting line if not given)
   bool lift_slope_given = false;
   int quadrature_nodes = 40;
 };
 
 struct ModelDescription {
-  std::string file;                       ///< where it was read from (for messages)
-  std::string name;                       ///< <robot name>
-  std::string root_link;                  ///< the tree's root ("world" means Ground)
-  std::vector<LinkDescription> links;     ///< file order
-  std::vector<JointDescription> joints;   ///< file order
+  std::string file;                      ///< where it was read from (for messages)
+  std::string name;                      ///< <robot name>
+  std::string root_link;                 ///< the tree's root ("world" means Ground)
+  std::vector<LinkDescription> links;    ///< file order
+  std::vector<JointDescription> joints;  ///< file order
   EnvironmentDescription environment;
   std::optional<StrokeDescription> stroke;
   std::vector<WingDescription> wings;

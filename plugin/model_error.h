@@ -17,7 +17,7 @@ inline std::string formatNumber(double v) {
 }
 
 class ModelError : public std::runtime_error {
-public:
+ public:
   /// file: the model file (may be empty for models built in memory); element: for example
   /// "joint 'flap_left'" or "<flapbody:wing name='left'> attribute r2_hat".
   ModelError(const std::string& file, const std::string& element, const std::string& what)
@@ -28,7 +28,7 @@ public:
   const std::string& getFile() const { return file_; }
   const std::string& getElement() const { return element_; }
 
-private:
+ private:
   std::string file_, element_;
 };
 

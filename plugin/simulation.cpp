@@ -158,7 +158,8 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   const auto& system = model.getSystem();
   const auto& desc = model.getDescription();
   if (!(opt.cycles > 0)) throw std::invalid_argument("--cycles must be > 0");
-  if (!(opt.accuracy > 0 && opt.accuracy < 1)) throw std::invalid_argument("--accuracy must lie in (0, 1)");
+  if (!(opt.accuracy > 0 && opt.accuracy < 1))
+    throw std::invalid_argument("--accuracy must lie in (0, 1)");
   if (opt.samples_per_cycle < 4) throw std::invalid_argument("samples per cycle must be >= 4");
   const double f = desc.stroke ? desc.stroke->frequency : 1.0;
   const double T = 1.0 / f;

@@ -31,12 +31,12 @@ namespace flapbody {
 enum class InitialCondition { Harmonic, Rest };
 
 struct SimulationOptions {
-  double cycles = 10;              ///< duration in flapping periods T = 1/f
-  double accuracy = 1e-6;          ///< integrator accuracy (relative, Simbody's norm)
-  int samples_per_cycle = 200;     ///< output and cycle-average resolution
-  double max_step_fraction = 0.05; ///< maximum step as a fraction of T (one step cannot
-                                   ///< jump over two reversals: SIMBODY_ON_DEBIAN item 11)
-  bool record_samples = true;      ///< false: keep only what the summary needs
+  double cycles = 10;               ///< duration in flapping periods T = 1/f
+  double accuracy = 1e-6;           ///< integrator accuracy (relative, Simbody's norm)
+  int samples_per_cycle = 200;      ///< output and cycle-average resolution
+  double max_step_fraction = 0.05;  ///< maximum step as a fraction of T (one step cannot
+                                    ///< jump over two reversals: SIMBODY_ON_DEBIAN item 11)
+  bool record_samples = true;       ///< false: keep only what the summary needs
   /// Called about once per simulated cycle with (t, t_end) for progress reports.
   std::function<void(double, double)> progress;
 };
@@ -44,24 +44,24 @@ struct SimulationOptions {
 /// One output sample.
 struct Sample {
   double time = 0;
-  std::vector<double> x;           ///< free [q; u], FlapModel::getStateNames() order
-  std::vector<double> eta;         ///< wing pitch per wing [rad]
-  double tau = 0;                  ///< input torque per actuated joint [N m]
-  std::vector<WingLoads> loads;    ///< per wing
-  double com_height = 0;           ///< z of the system mass centre [m]
+  std::vector<double> x;         ///< free [q; u], FlapModel::getStateNames() order
+  std::vector<double> eta;       ///< wing pitch per wing [rad]
+  double tau = 0;                ///< input torque per actuated joint [N m]
+  std::vector<WingLoads> loads;  ///< per wing
+  double com_height = 0;         ///< z of the system mass centre [m]
 };
 
 /// Per-wing summary over one cycle.
 struct WingCycleSummary {
   std::string name;
-  double amplitude = 0;     ///< (max phi - min phi) / 2 [rad]
-  double mean = 0;          ///< (max phi + min phi) / 2 [rad]
-  double mean_lift = 0;     ///< cycle mean of the vertical aerodynamic force [N]
+  double amplitude = 0;         ///< (max phi - min phi) / 2 [rad]
+  double mean = 0;              ///< (max phi + min phi) / 2 [rad]
+  double mean_lift = 0;         ///< cycle mean of the vertical aerodynamic force [N]
   double mean_flap_moment = 0;  ///< cycle mean of the aerodynamic moment about the flap axis
 };
 
 struct CycleSummary {
-  int cycle = 0;                 ///< 0-based index of the summarized cycle
+  int cycle = 0;  ///< 0-based index of the summarized cycle
   std::vector<WingCycleSummary> wings;
   double mean_vertical_force = 0;  ///< sum over wings [N]
   double weight = 0;               ///< m_v g [N]
@@ -71,18 +71,18 @@ struct CycleSummary {
 struct SimulationResult {
   std::vector<std::string> state_names;
   std::vector<std::string> wing_names;
-  std::vector<Sample> samples;           ///< empty unless record_samples
-  std::vector<CycleSummary> cycles;      ///< every complete cycle
-  std::vector<double> reversal_times;    ///< stroke reversals of all wings, sorted
+  std::vector<Sample> samples;         ///< empty unless record_samples
+  std::vector<CycleSummary> cycles;    ///< every complete cycle
+  std::vector<double> reversal_times;  ///< stroke reversals of all wings, sorted
   int reversals = 0;
-  double period = 0;                     ///< T [s]
+  double period = 0;  ///< T [s]
   int steps_taken = 0, steps_attempted = 0;
   SimTK::State final_state;
 };
 
 /// A failure of the integrator, with the time it happened.
 class SimulationError : public std::runtime_error {
-public:
+ public:
   using std::runtime_error::runtime_error;
 };
 

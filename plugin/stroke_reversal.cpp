@@ -58,7 +58,8 @@ SimTK::Real StrokeReversalHandler::getValue(const SimTK::State& s) const {
   return system_.getMatterSubsystem().getMobilizedBody(flap_).getOneU(s, 0);
 }
 
-void StrokeReversalHandler::handleEvent(SimTK::State& s, SimTK::Real, bool& should_terminate) const {
+void StrokeReversalHandler::handleEvent(SimTK::State& s, SimTK::Real,
+                                        bool& should_terminate) const {
   should_terminate = false;
   if (motion_.getSign(s) == new_sign_) return;
   flip_times_.push_back(s.getTime());

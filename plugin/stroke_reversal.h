@@ -18,7 +18,7 @@ namespace flapbody {
 
 /// Motion of a wing-pitch mobilizer: q = alpha_m (sign +1) or pi - alpha_m (sign -1).
 class PitchScheduleMotionImpl : public SimTK::Motion::Custom::Implementation {
-public:
+ public:
   PitchScheduleMotionImpl(const SimTK::SimbodyMatterSubsystem& matter, double alpha_m,
                           int initial_sign);
 
@@ -37,7 +37,7 @@ public:
   double getEta(int sign) const { return sign > 0 ? alpha_m_ : SimTK::Pi - alpha_m_; }
   double getAlphaM() const { return alpha_m_; }
 
-private:
+ private:
   const SimTK::SimbodyMatterSubsystem& matter_;
   double alpha_m_;
   int initial_sign_;
@@ -53,7 +53,7 @@ void setStrokeSign(const SimTK::MultibodySystem& system, const PitchScheduleMoti
 /// away from exactly zero (a start at phi-dot = 0) are not reported by Simbody, so a
 /// simulation started at rest on the switching surface keeps its initial branch.
 class StrokeReversalHandler : public SimTK::TriggeredEventHandler {
-public:
+ public:
   /// chatter_window [s]: if this handler fires kMaxFlipsPerWindow times within that
   /// window, the wing is sliding on the switching surface (both sides of phi-dot = 0 push
   /// back to it: Zeno switching of the paper's pitch rule, e.g. with too small an input);
@@ -75,7 +75,7 @@ public:
   }
   bool isChattering() const { return chattering_; }
 
-private:
+ private:
   const SimTK::MultibodySystem& system_;
   SimTK::MobilizedBodyIndex flap_;
   const PitchScheduleMotionImpl& motion_;

@@ -377,4 +377,30 @@ TEST(bad_input, BadMorphologyR2HatNotAboveR1Hat) {
   expectGenerateRejects(json, {{"wing.r2_hat"}, {0.4}});
 }
 
+// ---- simulate: bad options and integration failures ------------------------------------------
+
+void expectSimulateOptionRejected(const std::string& options, const std::string& needle) {
+  const std::string csv = removeOutputs(kTmp + "/" + testName() + ".csv");
+  const RunResult r = runFlapbody("simulate " + quoteShell(hawkmothUrdfPath()) + " " + options +
+                                  " --out " + quoteShell(csv));
+  EXPECT_NE(r.status, 0) << options;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
+  EXPECT_TRUE(leftovers(csv).empty()) << "output left behind for " << options;
+  removeOutputs(csv);
+}
+
+TEST(bad_input, SimulateChatterAtZeroInputIsAnError) {
+  // U = 0: the paper's pitch rule makes phi-dot = 0 attracting from both sides (Zeno
+  // switching); the run must stop with a message, not hang or write a partial file.
+  expectSimulateOptionRejected("--cycles 1 --U 0", "chatters");
+}
+
+TEST(bad_input, SimulateBadOptions) {
+  expectSimulateOptionRejected("--cycles 0", "--cycles");
+  expectSimulateOptionRejected("--cycles 1 --accuracy 2", "--accuracy");
+  expectSimulateOptionRejected("--cycles 1 --U abc", "'abc'");
+  expectSimulateOptionRejected("--cycles 1 --init sideways", "--init");
+  expectSimulateOptionRejected("--cycles 1 --fix no_such_joint", "no_such_joint");
+}
+
 }  // namespace

@@ -28,7 +28,8 @@ TEST(ControlAffine, InputResponseIndependentOfTorque) {
     SimTK::State s = m.getDefaultState();
     SimTK::Vector x = m.getStateVector(s);
     for (int i = 0; i < m.getNumFreeQ(); ++i) x[i] = q(rng);
-    for (int i = m.getNumFreeQ(); i < x.size(); ++i) x[i] = u(rng) * (i >= m.getNumFreeQ() + 2 ? 1 : 0.01);
+    for (int i = m.getNumFreeQ(); i < x.size(); ++i)
+      x[i] = u(rng) * (i >= m.getNumFreeQ() + 2 ? 1 : 0.01);
     m.setStateVector(s, x);
     for (int w = 0; w < m.getNumWings(); ++w) m.setStrokeSign(s, w, trial % 2 ? 1 : -1);
     const SimTK::Vector z = udotAt(m, s, 0.0);
@@ -37,7 +38,8 @@ TEST(ControlAffine, InputResponseIndependentOfTorque) {
     for (double tau : {-3e-3, 2.1e-3, 5.0, -40.0}) {
       const SimTK::Vector dy = (udotAt(m, s, tau) - z) / tau;
       for (int i = 0; i < y.size(); ++i)
-        EXPECT_NEAR(dy[i], y[i], kAffineRelTol * y.normInf()) << "trial " << trial << " tau " << tau;
+        EXPECT_NEAR(dy[i], y[i], kAffineRelTol * y.normInf())
+            << "trial " << trial << " tau " << tau;
     }
   }
 }

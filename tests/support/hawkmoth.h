@@ -9,11 +9,12 @@
 
 namespace flapbody::test {
 
-inline std::string hawkmothPath() { return std::string(FLAPBODY_SOURCE_DIR) + "/urdf/hawkmoth.urdf"; }
+inline std::string hawkmothPath() {
+  return std::string(FLAPBODY_SOURCE_DIR) + "/urdf/hawkmoth.urdf";
+}
 
 /// The hawkmoth at U = U_trim_eq19 per wing, optionally with joints fixed.
-inline FlapModel buildHawkmothAtEq19(const std::vector<std::string>& fix = {},
-                                     bool aero = true) {
+inline FlapModel buildHawkmothAtEq19(const std::vector<std::string>& fix = {}, bool aero = true) {
   BuildOptions o;
   o.fixed_joints = fix;
   o.with_aerodynamics = aero;
