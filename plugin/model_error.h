@@ -3,16 +3,20 @@
 // extension element or attribute) and the offending value, so that a researcher can fix
 // the model without reading code. Commands turn a ModelError into a non-zero exit.
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace flapbody {
 
-/// A number as a message shows it: shortest round-trip-ish form (%.10g), so that tiny
-/// insect-scale values are not printed as 0.000000.
+/// A number as a message shows it: the shortest decimal text that reads back as the same
+/// double, so that insect-scale values (1e-7 kg m^2) are never printed as 0.000000.
 inline std::string formatNumber(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "plugin/model_error.h"
 #include "plugin/planform.h"
 
 namespace flapbody {
@@ -19,15 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-// Shortest decimal text that reads back as the same double.
-std::string formatValue(double v) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+std::string formatValue(double v) { return formatNumber(v); }
 
 // A JSON value for an error message, shortened if it is a large object.
 std::string formatJson(const json& j) {

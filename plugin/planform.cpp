@@ -11,20 +11,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "plugin/model_error.h"
+
 namespace flapbody {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Shortest decimal text that reads back as the same double (for error messages).
-std::string formatValue(double v) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+std::string formatValue(double v) { return formatNumber(v); }
 
 [[noreturn]] void throwInvalid(const std::string& what) { throw std::invalid_argument(what); }
 
