@@ -426,6 +426,28 @@ WingLoads FlapModel::calcWingLoads(const sb::State& s, int wing) const {
   if (!impl_->aero) return WingLoads{};
   return impl_->aero->calcWingLoads(s, wing);
 }
+void FlapModel::setAeroSpeedModel(sb::State& s, AeroSpeedModel model,
+                                  const std::vector<int>& sigma_per_wing) const {
+  if (model == AeroSpeedModel::Branch) {
+    if (static_cast<int>(sigma_per_wing.size()) != getNumWings())
+      throw std::invalid_argument("branch speed model: " + std::to_string(sigma_per_wing.size()) +
+                                  " signs for " + std::to_string(getNumWings()) + " wings");
+    for (int sigma : sigma_per_wing)
+      if (sigma < -1 || sigma > 1)
+        throw std::invalid_argument("branch speed model: sign " + std::to_string(sigma) +
+                                    " is not +1, -1 or 0");
+  }
+  if (!impl_->aero) return;
+  AeroSpeedSettings& settings = impl_->aero->updSpeedSettings(s);
+  settings.model = model;
+  settings.sigma = sigma_per_wing;
+}
+
+const AeroSpeedSettings& FlapModel::getAeroSpeedModel(const sb::State& s) const {
+  static const AeroSpeedSettings kPhysical;
+  return impl_->aero ? impl_->aero->getSpeedSettings(s) : kPhysical;
+}
+
 double FlapModel::getAirDensity() const { return impl_->description.environment.air_density; }
 double FlapModel::getGravity() const { return impl_->description.environment.gravity; }
 double FlapModel::getTotalMass() const { return impl_->total_mass; }

@@ -35,7 +35,7 @@ namespace flapbody {
 struct BuildOptions {
   std::vector<std::string> fixed_joints;  ///< joints held at q = 0 (e.g. the body, tethered)
   bool with_aerodynamics = true;          ///< false: no aerodynamic force element (benchmarks)
-  std::optional<double> amplitude;        ///< U per actuated joint [N m] (else the model default, else 0)
+  std::optional<double> amplitude;  ///< U per actuated joint [N m] (else the model default, else 0)
 };
 
 /// One wing of the built model.
@@ -44,14 +44,14 @@ struct WingInfo {
   const WingDescription* description = nullptr;
   std::shared_ptr<const BetaPlanform> planform;
   SimTK::MobilizedBodyIndex wing_body, flap_mobilizer, pitch_mobilizer;
-  SimTK::UIndex flap_u;                             ///< u of the flap joint
+  SimTK::UIndex flap_u;                                   ///< u of the flap joint
   const PitchScheduleMotionImpl* pitch_motion = nullptr;  ///< null unless schedule=reversal
-  double lift_slope = 0;                            ///< C_La used [1/rad]
-  double mass = 0;                                  ///< wing link mass [kg]
+  double lift_slope = 0;                                  ///< C_La used [1/rad]
+  double mass = 0;                                        ///< wing link mass [kg]
 };
 
 class FlapModel {
-public:
+ public:
   /// Builds and validates. Throws ModelError naming the link or joint on failure.
   static FlapModel build(const ModelDescription& description, const BuildOptions& options = {});
 
@@ -65,9 +65,9 @@ public:
   // ---- coordinates: x = [free q; free u] in Simbody's order, named after joints ----
   int getNumFreeQ() const;
   int getNumFreeU() const;
-  const std::vector<std::string>& getStateNames() const;        ///< size nq_free + nu_free
-  const std::vector<int>& getFreeQIndices() const;              ///< system q index per x entry
-  const std::vector<int>& getFreeUIndices() const;              ///< system u index per x entry
+  const std::vector<std::string>& getStateNames() const;  ///< size nq_free + nu_free
+  const std::vector<int>& getFreeQIndices() const;        ///< system q index per x entry
+  const std::vector<int>& getFreeUIndices() const;        ///< system u index per x entry
   /// Index in x of a coordinate name; throws std::invalid_argument listing the names.
   int findStateIndex(const std::string& name) const;
   /// x of a state (size nq_free + nu_free).
@@ -96,11 +96,18 @@ public:
   // ---- aerodynamics and mass ----
   bool hasAerodynamics() const;
   WingLoads calcWingLoads(const SimTK::State& s, int wing) const;  ///< needs Stage::Velocity
+  /// The strip speed model of the aerodynamics (plugin/quasi_steady_aero.h): Physical (|v_p|,
+  /// the default) or Branch with one sign per wing (+1/-1: sigma (v_p . e_s); 0: |v_p| for that
+  /// wing). Invalidates Stage::Dynamics. Throws std::invalid_argument for a Branch sigma whose
+  /// size is not getNumWings() or with other entries. No effect without aerodynamics.
+  void setAeroSpeedModel(SimTK::State& s, AeroSpeedModel model,
+                         const std::vector<int>& sigma_per_wing) const;
+  const AeroSpeedSettings& getAeroSpeedModel(const SimTK::State& s) const;
   double getAirDensity() const;
   double getGravity() const;
   double getTotalMass() const;  ///< m_v: all links
 
-private:
+ private:
   struct Impl;
   std::shared_ptr<Impl> impl_;
 };

@@ -16,12 +16,29 @@
 //   flap drag torque per wing = 1/4 rho C_La sin^2(alpha_m) I_31 phi-dot^2,
 //   dF_z/dw = -1/2 rho C_La cos^2(alpha_m) I_11 |phi-dot|.
 // No added mass, no wake, no wing flexibility.
+//
+// Strip speed model (a discrete state variable, Stage::Dynamics; default Physical):
+//   Physical: |v_p|, the model as simulated;
+//   Branch:   sigma (v_p . e_s) per wing, sigma = +1/-1, e_s = unit(flap axis x y_W) the
+//             strip's unit flapping direction (normal to the span, in the stroke plane, along
+//             the motion of phi-dot > 0). The loads are then exactly quadratic in the velocities
+//             (used to build the branch fields of the averaging; ANALYSIS.md). sigma = 0 keeps
+//             |v_p| for that wing. Branch equals Physical wherever every strip of the wing has
+//             sign(v_p . e_s) = sigma.
 #include <Simbody.h>
 
 #include <string>
 #include <vector>
 
 namespace flapbody {
+
+enum class AeroSpeedModel { Physical, Branch };
+
+/// The strip speed model (see the file comment).
+struct AeroSpeedSettings {
+  AeroSpeedModel model = AeroSpeedModel::Physical;
+  std::vector<int> sigma;  ///< Branch: per wing +1, -1, or 0 (|v_p| for that wing)
+};
 
 /// Geometry of one wing as the force element needs it (built once by the model builder).
 struct AeroWing {
@@ -62,21 +79,29 @@ public:
   /// Loads of wing i at the state's velocity (cost: one pass over the strips).
   WingLoads calcWingLoads(const SimTK::State& s, int i) const;
 
+  const AeroSpeedSettings& getSpeedSettings(const SimTK::State& s) const;
+  AeroSpeedSettings& updSpeedSettings(SimTK::State& s) const;  ///< invalidates Stage::Dynamics
+
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>& particle_forces,
                  SimTK::Vector& mobility_forces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  void realizeTopology(SimTK::State& s) const override;
 
 private:
   /// Strip sums in the wing frame: Fz_W, the W-frame moment (Mx, My) about the origin,
-  /// and (optionally) sum r|dF| and sum |dF|.
-  void calcWingFrameLoads(const SimTK::State& s, const AeroWing& w, double& fz, double& mx,
-                          double& my, double* r_abs = nullptr, double* abs_sum = nullptr) const;
+  /// and (optionally) sum r|dF| and sum |dF|. sigma: 0 for |v_p|, +1/-1 for sigma (v_p . e_s).
+  void calcWingFrameLoads(const SimTK::State& s, const AeroWing& w, int sigma, double& fz,
+                          double& mx, double& my, double* r_abs = nullptr,
+                          double* abs_sum = nullptr) const;
+  /// sigma of wing i under the state's speed model (0: Physical).
+  int getSpeedSign(const AeroSpeedSettings& settings, int i) const;
 
   const SimTK::SimbodyMatterSubsystem& matter_;
   std::vector<AeroWing> wings_;
   double rho_;
   SimTK::Vec3 wind_;
+  mutable SimTK::DiscreteVariableIndex speed_ix_;  // set once, at topology
 };
 
 }  // namespace flapbody
