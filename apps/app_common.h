@@ -46,5 +46,7 @@ bool parseAmplitude(const std::string& text, double& value);
 void registerGenerate(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerSimulate(CLI::App& app);
+void registerTrim(CLI::App& app);
+void registerStability(CLI::App& app);
 
 }  // namespace flapbody::app

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   flapbody::app::registerGenerate(app);
   flapbody::app::registerInfo(app);
   flapbody::app::registerSimulate(app);
+  flapbody::app::registerTrim(app);
+  flapbody::app::registerStability(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,85 @@
+#include "apps/averaging_options.h"
+
+#include "apps/app_common.h"
+
+namespace flapbody::app {
+
+void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U) {
+  sub->add_option("MODEL", o.model, "model file (URDF + flapbody extension)")->required();
+  sub->add_option("--method", o.method, "exact (pullback quadrature, default) or series (eq. 18)");
+  sub->add_option("--smoothing", o.smoothing,
+                  "series method: one-sided (default) or smoothed (the paper's atan rule)");
+  sub->add_option("--n", o.n, "smoothing parameter n [s] (implies --smoothing smoothed)")
+      ->each([&o](const std::string&) { o.n_given = true; });
+  sub->add_option("--at", o.at, "operating point: NAME=VALUE (positions by coordinate name)");
+  if (with_U) sub->add_option("--U", o.U, "evaluate at this U per wing [N m] instead of trimming");
+  sub->add_flag("--json", o.json, "print JSON");
+}
+
+averaging::AveragingSettings toSettings(const AveragingCliOptions& o) {
+  averaging::AveragingSettings s;
+  s.method = averaging::parseAveragingMethod(o.method);
+  if (!o.smoothing.empty()) {
+    s.construction = averaging::parseSeriesConstruction(o.smoothing);
+    s.construction_given = true;
+  }
+  if (o.n_given) s.smoothing = o.n;
+  s.at = o.at;
+  if (!o.U.empty()) {
+    double U = 0;
+    if (parseAmplitude(o.U, U))
+      throw std::invalid_argument("--U eq19: use `flapbody trim` or give a number");
+    s.U = U;
+  }
+  return s;
+}
+
+nlohmann::json toJson(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    j.push_back(row);
+  }
+  return j;
+}
+
+nlohmann::json toJson(const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+nlohmann::json toJson(const Eigen::VectorXcd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) j.push_back({v[i].real(), v[i].imag()});
+  return j;
+}
+
+nlohmann::json trimJson(const averaging::AveragedTrim& t) {
+  nlohmann::json j;
+  j["method"] = averaging::toString(t.options.method);
+  if (t.options.method == averaging::AveragingMethod::Series) {
+    j["smoothing"] = averaging::toString(t.options.construction);
+    if (t.options.construction == averaging::SeriesConstruction::Smoothed)
+      j["n"] = t.options.smoothing;
+  }
+  j["state"] = t.state_names;
+  j["operating_point"] = toJson(t.state);
+  j["positions_given"] = toJson(t.operating_point);
+  j["U_trim"] = t.U;
+  j["U_trim_total"] = t.U_total;
+  j["U_trim_eq19"] = t.U_eq19;
+  j["U_trim_relative_to_eq19"] = t.relative_difference;
+  j["residual"] = toJson(t.trim.residual);
+  if (t.trim.residual_error.size()) j["residual_error"] = toJson(t.trim.residual_error);
+  j["residual_norm_scaled"] = t.trim.residual_norm;
+  j["iterations"] = t.trim.iterations;
+  j["converged"] = t.trim.converged;
+  j["residual_history"] = t.trim.residual_history;
+  j["epsilon"] = t.epsilon;
+  j["system_evaluations"] = t.system_evaluations;
+  return j;
+}
+
+}  // namespace flapbody::app

@@ -1,0 +1,56 @@
+// flapbody trim MODEL [--method exact|series] [--smoothing ...] [--n N] [--at NAME=VALUE...]
+// [--json]: the first-order averaged trim (Lambda_1(x*; U) = 0, paper eq. 18-19) beside eq. 19.
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "apps/app_common.h"
+#include "apps/averaging_options.h"
+
+namespace flapbody::app {
+
+namespace {
+
+void run(const AveragingCliOptions& o) {
+  const FlapModel model = loadModel(o.model);
+  const averaging::AveragingSettings s = toSettings(o);
+  if (s.U) throw std::invalid_argument("trim solves for U: --U is not an option of trim");
+  const averaging::AveragedTrim t = averaging::calcAveragedTrim(model, s);
+  nlohmann::json j = trimJson(t);
+  j["model"] = o.model;
+  if (o.json) {
+    printJson(j);
+    return;
+  }
+  std::ostringstream out;
+  out << std::setprecision(6);
+  out << "first-order averaged trim of " << o.model << " (method "
+      << j["method"].get<std::string>();
+  if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
+  if (j.contains("n")) out << " n = " << t.options.smoothing << " s";
+  out << ")\n";
+  out << "U_trim = " << t.U << " N m per wing (" << t.U_total << " N m total, the paper's U)\n";
+  out << "eq. 19: " << t.U_eq19 << " N m per wing; difference " << 100 * t.relative_difference
+      << " %\n";
+  out << "averaged equilibrium x* (positions given, velocities solved):\n";
+  for (size_t i = 0; i < t.state_names.size(); ++i)
+    out << "  " << std::left << std::setw(18) << t.state_names[i] << std::right << t.state[i]
+        << "\n";
+  out << "residual |Lambda_1|/scale = " << t.trim.residual_norm << " after " << t.trim.iterations
+      << " Newton iterations\n";
+  out << "flap excursion epsilon =";
+  for (double e : t.epsilon) out << " " << e;
+  out << " rad (not small: compare with simulations stroboscopically)\n";
+  std::cout << out.str();
+}
+
+}  // namespace
+
+void registerTrim(CLI::App& app) {
+  auto o = std::make_shared<AveragingCliOptions>();
+  CLI::App* sub = app.add_subcommand("trim", "First-order averaged trim (U and mean velocities)");
+  addAveragingOptions(sub, *o, false);
+  sub->callback([o] { run(*o); });
+}
+
+}  // namespace flapbody::app

@@ -1,0 +1,166 @@
+#include "averaging/adapter/averaged_hover.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "plugin/hover_figures.h"
+
+namespace flapbody::averaging {
+
+FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingSettings& s) {
+  FirstOrderOptions o;
+  o.method = s.method;
+  if (s.method == AveragingMethod::Exact && (s.construction_given || s.smoothing))
+    throw std::invalid_argument(
+        "--smoothing and --n apply to the series method only (the exact pullback uses the model "
+        "as simulated and has no smoothing parameter)");
+  o.construction = s.smoothing ? SeriesConstruction::Smoothed : s.construction;
+  if (s.smoothing && s.construction_given && s.construction == SeriesConstruction::OneSided)
+    throw std::invalid_argument("--n implies --smoothing smoothed, not one-sided");
+  if (o.construction == SeriesConstruction::Smoothed) {
+    if (s.smoothing) {
+      if (!(*s.smoothing > 0) || !std::isfinite(*s.smoothing))
+        throw std::invalid_argument("--n must be a positive number of seconds (got " +
+                                    std::to_string(*s.smoothing) + ")");
+      o.smoothing = *s.smoothing;
+    } else {
+      o.smoothing = calcDefaultSmoothing(getScales(model).rate);
+    }
+  }
+  return o;
+}
+
+PeriodicInput makeInput(const FlapModel& model, double U) {
+  const auto& stroke = *model.getDescription().stroke;
+  const int k = static_cast<int>(
+      std::max(stroke.harmonics_cos.size(), std::max<size_t>(1, stroke.harmonics_sin.size())));
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(k), b = Eigen::VectorXd::Zero(k);
+  for (size_t i = 0; i < stroke.harmonics_cos.size(); ++i) a[i] = stroke.harmonics_cos[i];
+  for (size_t i = 0; i < stroke.harmonics_sin.size(); ++i) b[i] = stroke.harmonics_sin[i];
+  a[0] += U;
+  return PeriodicInput(stroke.getOmega(), stroke.bias, a, b);
+}
+
+namespace {
+
+void requireActuated(const FlapModel& model) {
+  if (model.getActuated().empty() || !model.getDescription().stroke)
+    throw std::invalid_argument(model.getDescription().file +
+                                ": the model has no actuated joint (<flapbody:stroke actuated=...>)"
+                                ": nothing to average or trim");
+}
+
+}  // namespace
+
+AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& settings) {
+  requireActuated(model);
+  AveragedTrim out;
+  out.options = makeFirstOrderOptions(model, settings);
+  const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
+  const SimbodyScales scales = getScales(model);
+  out.state_names = sys.names;
+  out.operating_point = getOperatingPoint(sys, settings.at);
+  const HoverFigures h = calcHoverFigures(model);
+  out.U_eq19 = h.U_trim_eq19;
+  const double n_act = static_cast<double>(model.getActuated().size());
+  long evaluations = 0;
+
+  auto lambda = [&](const Eigen::VectorXd& x, double U) {
+    FirstOrderAveraging avg(sys, makeInput(model, U), out.options);
+    FirstOrderAverage a = avg.calcAverage(x);
+    evaluations += a.system_evaluations;
+    return a;
+  };
+
+  if (settings.U) {
+    // Evaluation at a given amplitude: no trim, velocities zero (or as given by --at).
+    out.U = *settings.U;
+    out.state = out.operating_point;
+    const FirstOrderAverage a = lambda(out.state, out.U);
+    out.trim.state = out.state;
+    out.trim.parameters = Eigen::VectorXd::Constant(1, out.U);
+    out.trim.residual = a.average.value;
+    out.trim.residual_error = a.average.error;
+    out.trim.converged = false;
+    out.trim.stop_reason = "not trimmed (--U given)";
+    out.epsilon = a.flap_excursion;
+  } else {
+    if (!(h.U_trim_eq19 > 0))
+      throw std::invalid_argument(model.getDescription().file +
+                                  ": no lift at this alpha_m (k_L = " + std::to_string(h.k_L) +
+                                  "): the weight cannot be trimmed");
+    TrimProblem p;
+    p.function_with_error = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& P) {
+      const FirstOrderAverage a = lambda(x, P[0]);
+      return FieldValue{a.average.value, a.average.error};
+    };
+    p.position_count = sys.nq;
+    p.velocity_count = sys.nu;
+    p.operating_point = out.operating_point;
+    p.parameters = Eigen::VectorXd::Constant(1, h.U_trim_eq19);
+    p.parameter_names = {"U"};
+    p.coordinate_names = sys.names;
+    p.state_scale = sys.scale;
+    p.parameter_scale = Eigen::VectorXd::Constant(1, h.U_trim_eq19);
+    // x-dot scales: the coordinate scale over the flapping time scale 1/Omega.
+    p.residual_scale = sys.scale * scales.rate;
+    TrimOptions to;
+    to.residual_tolerance = 1e-9;
+    out.trim = solveTrimOrThrow(p, to);
+    out.U = out.trim.parameters[0];
+    out.state = out.trim.state;
+    out.epsilon = lambda(out.state, out.U).flap_excursion;
+  }
+  out.U_total = out.U * n_act;
+  out.relative_difference = out.U_eq19 > 0 ? out.U / out.U_eq19 - 1 : 0;
+  out.system_evaluations = evaluations;
+  return out;
+}
+
+AveragedStability calcAveragedStability(const FlapModel& model, const AveragingSettings& settings) {
+  AveragedStability out;
+  out.trim = calcAveragedTrim(model, settings);
+  out.trimmed = !settings.U;
+  const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
+  FirstOrderAveraging avg(sys, makeInput(model, out.trim.U), out.trim.options);
+  const Eigen::VectorXd& x = out.trim.state;
+  out.average = avg.calcAverage(x);
+
+  StabilityOptions so;
+  so.coordinate_names = sys.names;
+  so.label_scale = sys.scale;
+  out.stability = analyzeStability(avg.makeField(), x, so);
+
+  std::vector<StabilityTerm> terms;
+  if (out.trim.options.method == AveragingMethod::Series) {
+    terms = {{"A_d (drift Z_0)", 1.0, avg.makeTermField(0)},
+             {"single bracket <s>[Y,Z_0]", 1.0, avg.makeTermField(1)},
+             {"A_c (<s^2/2>[Y,[Y,Z_0]])", 1.0, avg.makeTermField(2)}};
+  } else {
+    terms = {{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)},
+             {"pullback correction", 1.0, avg.makeTermField(1)}};
+  }
+  out.terms = calcTermJacobians(terms, x);
+
+  // The paper's symmetric coordinates for a two-wing model with heave and pitch.
+  const std::vector<int> wings = getSwitchWings(model);
+  if (sys.switch_u.size() == 2 && sys.nq == 4 && sys.nu == 4) {
+    std::vector<int> flap_q;
+    for (int u : sys.switch_u) flap_q.push_back(u);  // flap q has the same index as its u
+    std::vector<int> others;
+    for (int i = 0; i < sys.nq; ++i)
+      if (i != flap_q[0] && i != flap_q[1]) others.push_back(i);
+    const int z = others[0], th = others[1], nq = sys.nq;
+    const SymmetricCoordinateSpec spec = makePaperSymmetricCoordinates(
+        sys.size(), z, flap_q[0], flap_q[1], th, nq + z, nq + flap_q[0], nq + flap_q[1], nq + th);
+    out.symmetric = decomposeSymmetric(out.stability.jacobian, spec, so);
+    out.has_symmetric = true;
+  } else {
+    out.symmetric_note =
+        "the paper's 6 symmetric coordinates need two switching wings and two body positions";
+  }
+  out.system_evaluations = out.trim.system_evaluations + avg.getSystemEvaluations();
+  return out;
+}
+
+}  // namespace flapbody::averaging

@@ -1,0 +1,79 @@
+#pragma once
+// First-order averaged trim and stability of a built FlapModel (paper Section IV.A,
+// ANALYSIS.md "Trim" and "Stability of the averaged system"): the glue between the
+// Simbody adapter (simbody_system.h) and the Eigen-only algorithms (first_order_averaging.h,
+// trim.h, stability.h, symmetric_coordinates.h). The commands `flapbody trim` and
+// `flapbody stability` are thin wrappers around these two calls.
+//
+//   AveragingSettings s;                 // method exact (default) or series + construction
+//   AveragedTrim t = calcAveragedTrim(model, s);
+//     t.U (per actuated joint), t.U_eq19, t.state (the averaged equilibrium x*), t.trim.residual
+//   AveragedStability a = calcAveragedStability(model, s);   // trims first unless s.U is set
+//     a.stability.jacobian (A, A_error), a.stability.modes, a.symmetric (two-wing models)
+//
+// Trim solves Lambda_1(x*; U) = 0 for U and every free velocity with the positions given
+// (zero, or set by --at): the mean of s(t) b over a cycle is not zero where b = M^-1 B
+// switches with the wing pitch, so the averaged equilibrium has small mean velocities.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "averaging/adapter/simbody_system.h"
+#include "averaging/core/first_order_averaging.h"
+#include "averaging/core/stability.h"
+#include "averaging/core/symmetric_coordinates.h"
+#include "averaging/core/trim.h"
+#include "plugin/flap_model.h"
+
+namespace flapbody::averaging {
+
+struct AveragingSettings {
+  AveragingMethod method = AveragingMethod::Exact;
+  SeriesConstruction construction = SeriesConstruction::OneSided;
+  bool construction_given = false;  ///< --smoothing given (an error with exact)
+  std::optional<double> smoothing;  ///< n [s]; implies the smoothed construction
+  std::vector<std::string> at;      ///< NAME=VALUE of the operating point
+  std::optional<double> U;          ///< evaluate at this U per wing instead of trimming
+};
+
+/// Validates the combination (n > 0, --smoothing only with series, ...) and returns the
+/// core options; throws std::invalid_argument with the offending option.
+FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingSettings& s);
+
+/// The periodic input of the model's stroke with amplitude U per actuated joint.
+PeriodicInput makeInput(const FlapModel& model, double U);
+
+struct AveragedTrim {
+  std::vector<std::string> state_names;
+  Eigen::VectorXd operating_point;  ///< positions as given, velocities zero (dimension n)
+  Eigen::VectorXd state;            ///< x*: positions as given, trimmed velocities
+  double U = 0;                     ///< per actuated joint [N m]
+  double U_total = 0;               ///< over all actuated joints (the paper's U)
+  double U_eq19 = 0;                ///< eq. 19 per actuated joint
+  double relative_difference = 0;   ///< U / U_eq19 - 1
+  std::vector<double> epsilon;      ///< flap excursion per switch [rad]
+  TrimResult trim;                  ///< residual, iterations, history
+  FirstOrderOptions options;
+  long system_evaluations = 0;
+};
+
+/// Throws TrimError (with the last residual) when Newton does not converge, and
+/// std::invalid_argument for a model without actuated joints or bad settings.
+AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& settings);
+
+struct AveragedStability {
+  AveragedTrim trim;  ///< the operating point (trimmed unless settings.U)
+  bool trimmed = true;
+  FirstOrderAverage average;  ///< Lambda_1 at the operating point, with its terms
+  StabilityResult stability;  ///< A = D Lambda_1 and its eigen-analysis
+  TermJacobians terms;        ///< series: A_d (drift) + single + A_c (double bracket);
+                              ///< exact: mean drift along the flow + the rest
+  bool has_symmetric = false;
+  SymmetricDecomposition symmetric;  ///< the paper's 6 coordinates (two-wing models)
+  std::string symmetric_note;        ///< why it is missing, if it is
+  long system_evaluations = 0;
+};
+
+AveragedStability calcAveragedStability(const FlapModel& model, const AveragingSettings& settings);
+
+}  // namespace flapbody::averaging
