@@ -24,7 +24,9 @@ nlohmann::json modesJson(const averaging::StabilityResult& r) {
                  {"error", m.error},
                  {"label", m.label},
                  {"neutral", m.neutral},
-                 {"sign_resolved", m.sign_resolved}});
+                 {"sign_resolved", m.sign_resolved},
+                 {"eigenvector", toJson(m.eigenvector)},
+                 {"participation", toJson(m.participation)}});
   return j;
 }
 
