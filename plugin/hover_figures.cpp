@@ -51,7 +51,10 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
   }
   h.I_F_lumped = h.I_x * sa * sa + (h.I_x + h.I_y) * ca * ca;
   // lift_sum = sum over wings of C_La I_21(one wing) = C_La I_21 (both) for equal wings.
-  h.k_L = h.air_density * lift_sum * sa * ca / (2 * h.m_v);
+  // alpha_m = 0 or 90 deg: no lift. sin * cos of 90 deg is 6e-17 in floating point, which
+  // must not pass for a lift (it would "trim" at U ~ 1e5 N m).
+  const double sc = std::abs(sa * ca) < 1e-9 ? 0.0 : sa * ca;
+  h.k_L = h.air_density * lift_sum * sc / (2 * h.m_v);
   if (h.k_L > 0) {
     h.flap_rate_amplitude = std::sqrt(2 * h.gravity / h.k_L);
     h.flap_amplitude = h.flap_rate_amplitude / h.omega;
