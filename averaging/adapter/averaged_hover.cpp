@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "plugin/hover_figures.h"
+#include "plugin/model_error.h"
 
 namespace flapbody::averaging {
 
@@ -21,7 +22,7 @@ FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingS
     if (s.smoothing) {
       if (!(*s.smoothing > 0) || !std::isfinite(*s.smoothing))
         throw std::invalid_argument("--n must be a positive number of seconds (got " +
-                                    std::to_string(*s.smoothing) + ")");
+                                    formatNumber(*s.smoothing) + ")");
       o.smoothing = *s.smoothing;
     } else {
       o.smoothing = calcDefaultSmoothing(getScales(model).rate);
@@ -56,10 +57,23 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   requireActuated(model);
   AveragedTrim out;
   out.options = makeFirstOrderOptions(model, settings);
+  // D b(q) does not depend on U: one cache for the trim and the stability analysis after it.
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
   const SimbodyScales scales = getScales(model);
   out.state_names = sys.names;
   out.operating_point = getOperatingPoint(sys, settings.at);
+  // The series method (one-sided): b(q), D b(q) do not depend on U: one cache for the trim and
+  // the stability analysis after it. Not for the exact method: its trimmed switching
+  // velocities are zero up to rounding (about 1e-14 rad/s), and the exact Lambda_1 jumps across
+  // u_k = 0, so A at the trim depends on the sign of that rounding noise, which any change of
+  // the trim's floating-point path (reused derivatives among them) changes.
+  if (out.options.method == AveragingMethod::Series) {
+    // The full D b at the trim's q only (the operating point's positions: the trim moves only
+    // velocities and U, and A's velocity columns keep q).
+    out.options.control_derivative_cache =
+        OneSidedSeriesFields::makeControlDerivativeCache({out.operating_point.head(sys.nq)});
+    out.options.pullback_control_cache = MechanicalPullbackSystem::makeControlCache();
+  }
   const HoverFigures h = calcHoverFigures(model);
   out.U_eq19 = h.U_trim_eq19;
   const double n_act = static_cast<double>(model.getActuated().size());
@@ -87,7 +101,7 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   } else {
     if (!(h.U_trim_eq19 > 0))
       throw std::invalid_argument(model.getDescription().file +
-                                  ": no lift at this alpha_m (k_L = " + std::to_string(h.k_L) +
+                                  ": no lift at this alpha_m (k_L = " + formatNumber(h.k_L) +
                                   "): the weight cannot be trimmed");
     TrimProblem p;
     p.function_with_error = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& P) {

@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "averaging/core/linear_combination.h"
 
@@ -270,6 +276,9 @@ OneSidedSeriesFields makeOneSidedSeriesFields(const SwitchedMechanicalSystem& sy
   out.flow_options = flow_options;
   out.scale = getScale(sys);
   out.quadratic_coordinates = getNonSwitchingVelocityIndices(sys);
+  out.nq = sys.nq;
+  out.bracket = options.bracket;
+  out.control_derivatives = OneSidedSeriesFields::makeControlDerivativeCache();
   return out;
 }
 
@@ -317,6 +326,194 @@ std::vector<std::array<double, 3>> calcOneSidedWeights(const OneSidedSeriesField
   return mu;
 }
 
+namespace {
+
+struct StructuredBranchTerms {
+  FieldValue biased_drift;
+  FieldValue single_bracket;
+  FieldValue double_bracket;
+};
+
+}  // namespace
+
+struct OneSidedSeriesFields::ControlDerivativeCache {
+  // Key: branch index and the bit patterns of q.
+  std::map<std::pair<size_t, std::vector<std::uint64_t>>, MatrixEstimate> entries;
+  static constexpr size_t kMaxEntries = 256;
+  // Empty: full D b everywhere. Otherwise the q (bit patterns) of the full D b.
+  std::set<std::vector<std::uint64_t>> full_at;
+};
+
+namespace {
+
+std::vector<std::uint64_t> makePositionKey(const Eigen::VectorXd& x, int nq) {
+  std::vector<std::uint64_t> q(static_cast<size_t>(nq));
+  for (int i = 0; i < nq; ++i) std::memcpy(&q[i], &x(i), sizeof(double));
+  return q;
+}
+
+}  // namespace
+
+std::shared_ptr<OneSidedSeriesFields::ControlDerivativeCache>
+OneSidedSeriesFields::makeControlDerivativeCache(const std::vector<Eigen::VectorXd>& full_at) {
+  auto cache = std::make_shared<ControlDerivativeCache>();
+  for (const Eigen::VectorXd& q : full_at) {
+    cache->full_at.insert(makePositionKey(q, static_cast<int>(q.size())));
+  }
+  return cache;
+}
+
+namespace {
+
+// D b (nu x nq) at the q of x on one branch: column j = the u rows of D Y e_j.
+// Empty where the cache takes the full D b only at other q (the caller differentiates along
+// its directions instead).
+std::optional<MatrixEstimate> getControlDerivative(const OneSidedSeriesFields& fields,
+                                                   size_t branch, const FirstOrderSeriesFields& f,
+                                                   const Eigen::VectorXd& x) {
+  const int n = static_cast<int>(x.size());
+  const int nq = fields.nq;
+  auto key = std::make_pair(branch, makePositionKey(x, nq));
+  if (fields.control_derivatives && !fields.control_derivatives->full_at.empty() &&
+      fields.control_derivatives->full_at.count(key.second) == 0) {
+    return std::nullopt;
+  }
+  if (fields.control_derivatives) {
+    const auto& entries = fields.control_derivatives->entries;
+    const auto it = entries.find(key);
+    if (it != entries.end()) return it->second;
+  }
+  MatrixEstimate db;
+  db.value.resize(n - nq, nq);
+  db.error.resize(n - nq, nq);
+  for (int j = 0; j < nq; ++j) {
+    const VectorEstimate c = calcDirectionalDerivative(f.control, x, Eigen::VectorXd::Unit(n, j),
+                                                       fields.bracket.derivative);
+    db.value.col(j) = c.value.tail(n - nq);
+    db.error.col(j) = c.error.tail(n - nq);
+    db.field_evaluations += c.field_evaluations;
+  }
+  if (fields.control_derivatives) {
+    auto& cache = *fields.control_derivatives;
+    if (cache.entries.size() >= cache.kMaxEntries) cache.entries.clear();
+    cache.entries.emplace(std::move(key), db);
+  }
+  return db;
+}
+
+// The terms of one branch from the structure (see the header). Z_0 is exactly quadratic along
+// v = [0; b]: with Z_0(x + t v) = z + t d1 + (t^2 / 2) d2, the central differences
+//   D_h = (Z_0(x + h v) - Z_0(x - h v)) / (2 h),  S_h = (Z_0(x + h v) - 2 z + Z_0(x - h v)) / h^2
+// are exact for every h; the half step checks it (a cubic or quartic term c t^k changes them
+// by (3/4) of their own error between h and h/2, hence the (4/3) factor of the estimate).
+StructuredBranchTerms calcStructuredBranchTerms(const OneSidedSeriesFields& fields, size_t branch,
+                                                const FirstOrderSeriesFields& f,
+                                                const Eigen::VectorXd& x, bool need_double) {
+  const int n = static_cast<int>(x.size());
+  const int nq = fields.nq;
+  const int nu = n - nq;
+  const DerivativeOptions& o = fields.bracket.derivative;
+  const double noise = o.richardson.relative_noise;
+  StructuredBranchTerms out;
+  out.biased_drift = f.biased_drift.calcValueWithError(x);
+  const FieldValue y = f.control.calcValueWithError(x);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  v.tail(nu) = y.value.tail(nu);
+  const double norm_v = calcScaledNorm(v, fields.scale);
+  const Eigen::VectorXd& z = out.biased_drift.value;
+  const Eigen::ArrayXd z_floor = out.biased_drift.error.array().abs() + noise * z.array().abs();
+
+  Eigen::VectorXd d1 = Eigen::VectorXd::Zero(n), d2 = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd e1 = Eigen::VectorXd::Zero(n), e2 = Eigen::VectorXd::Zero(n);
+  if (norm_v > 0) {
+    const double h = o.quadratic_step / norm_v;
+    const double step_noise = kEps * calcScaledNorm(x, fields.scale) / norm_v;
+    auto differences = [&](double step, Eigen::ArrayXd& first, Eigen::ArrayXd& second,
+                           Eigen::ArrayXd& first_floor, Eigen::ArrayXd& second_floor) {
+      const FieldValue plus = f.biased_drift.calcValueWithError(x + step * v);
+      const FieldValue minus = f.biased_drift.calcValueWithError(x - step * v);
+      first = (plus.value - minus.value).array() / (2 * step);
+      second = (plus.value - 2 * z + minus.value).array() / (step * step);
+      const Eigen::ArrayXd pm = plus.error.array().abs() + minus.error.array().abs() +
+                                noise * (plus.value.array().abs() + minus.value.array().abs());
+      first_floor = pm / (2 * step) + first.abs() * (step_noise / step);
+      second_floor = (pm + 2 * z_floor) / (step * step) + second.abs() * (2 * step_noise / step);
+    };
+    Eigen::ArrayXd f_full, s_full, ff_full, sf_full;
+    differences(h, f_full, s_full, ff_full, sf_full);
+    Eigen::ArrayXd first_error = ff_full, second_error = sf_full;
+    if (o.check_quadratic) {
+      Eigen::ArrayXd f_half, s_half, ff_half, sf_half;
+      differences(h / 2, f_half, s_half, ff_half, sf_half);
+      const double factor = o.richardson.safety_factor * 4.0 / 3.0;
+      first_error = first_error.max(factor * (f_full - f_half).abs());
+      second_error = second_error.max(factor * (s_full - s_half).abs());
+    }
+    d1 = f_full.matrix();
+    d2 = s_full.matrix();
+    e1 = first_error.matrix();
+    e2 = second_error.matrix();
+  }
+
+  // D b w for a q-direction w with its error e_w: the u rows of D Y [w; 0] (Y has no q rows),
+  // from the cached D b(q) of this branch.
+  const std::optional<MatrixEstimate> full = getControlDerivative(fields, branch, f, x);
+  auto calcDb = [&](const Eigen::VectorXd& w_q, const Eigen::VectorXd& w_error) {
+    if (!full) {
+      // Along w only: a tableau of Y, and |D b| e_w by a rough probe (two rows, as for nested
+      // brackets) along |e_w| scaled up to the size of w.
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+      w.head(nq) = w_q;
+      const VectorField& control = f.control;
+      VectorEstimate d = calcDirectionalDerivative(control, x, w, o);
+      d.value.head(nq).setZero();
+      d.error.head(nq).setZero();
+      const double norm_w = calcScaledNorm(w, fields.scale);
+      if (norm_w > 0 && w_error.cwiseAbs().maxCoeff() > 0) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e.head(nq) = w_error.cwiseAbs();
+        const double ratio = calcScaledNorm(e, fields.scale) / norm_w;
+        DerivativeOptions probe = o;
+        probe.richardson.max_levels = 2;
+        probe.richardson.min_levels = 2;
+        const VectorEstimate de = calcDirectionalDerivative(control, x, e / ratio, probe);
+        d.error.tail(nu) += ratio * 2.0 * (de.value.tail(nu).cwiseAbs() + de.error.tail(nu));
+      }
+      return d;
+    }
+    const MatrixEstimate& db = *full;
+    VectorEstimate d;
+    d.value = Eigen::VectorXd::Zero(n);
+    d.error = Eigen::VectorXd::Zero(n);
+    d.value.tail(nu) = db.value * w_q;
+    d.error.tail(nu) = db.error * w_q.cwiseAbs() + db.value.cwiseAbs() * w_error.cwiseAbs() +
+                       (nq + 2) * kEps * (db.value.cwiseAbs() * w_q.cwiseAbs());
+    return d;
+  };
+  const VectorEstimate db_z = calcDb(z.head(nq), out.biased_drift.error.head(nq));
+  out.single_bracket.value = d1;
+  out.single_bracket.error = e1;
+  out.single_bracket.value.tail(nu) -= db_z.value.tail(nu);
+  out.single_bracket.error.tail(nu) +=
+      db_z.error.tail(nu) + 2 * kEps * (d1.tail(nu).cwiseAbs() + db_z.value.tail(nu).cwiseAbs());
+  if (need_double) {
+    const VectorEstimate db_d1 = calcDb(d1.head(nq), e1.head(nq));
+    out.double_bracket.value = d2;
+    out.double_bracket.error = e2;
+    out.double_bracket.value.head(nq).setZero();  // q rows: D_u of N(q) u along b twice
+    out.double_bracket.value.tail(nu) -= 2 * db_d1.value.tail(nu);
+    out.double_bracket.error.tail(nu) +=
+        2 * db_d1.error.tail(nu) +
+        2 * kEps * (d2.tail(nu).cwiseAbs() + 2 * db_d1.value.tail(nu).cwiseAbs());
+  } else {
+    out.double_bracket.value = Eigen::VectorXd::Zero(n);
+    out.double_bracket.error = Eigen::VectorXd::Zero(n);
+  }
+  return out;
+}
+
+}  // namespace
+
 SeriesAverageTerms calcOneSidedSeriesTerms(const OneSidedSeriesFields& fields,
                                            const Eigen::VectorXd& x) {
   const int n = static_cast<int>(x.size());
@@ -326,6 +523,14 @@ SeriesAverageTerms calcOneSidedSeriesTerms(const OneSidedSeriesFields& fields,
   VectorEstimate dbl = zeroEstimate(n);
   for (size_t i = 0; i < fields.branches.size(); ++i) {
     const FirstOrderSeriesFields& f = fields.series[i];
+    if (fields.structured_brackets) {
+      if (mu[i][0] == 0 && mu[i][1] == 0 && mu[i][2] == 0) continue;
+      const StructuredBranchTerms b = calcStructuredBranchTerms(fields, i, f, x, mu[i][2] != 0);
+      if (mu[i][0] != 0) addScaled(drift, mu[i][0], b.biased_drift);
+      if (mu[i][1] != 0) addScaled(single, mu[i][1], b.single_bracket);
+      if (mu[i][2] != 0) addScaled(dbl, mu[i][2], b.double_bracket);
+      continue;
+    }
     if (mu[i][0] != 0) addScaled(drift, mu[i][0], f.biased_drift.calcValueWithError(x));
     if (mu[i][1] != 0) addScaled(single, mu[i][1], f.single_bracket.calcValueWithError(x));
     if (mu[i][2] != 0) addScaled(dbl, mu[i][2], f.double_bracket.calcValueWithError(x));

@@ -118,6 +118,22 @@ struct OneSidedSeriesFields {
   int weight_nodes = 24;              ///< Gauss nodes per piece for the mu integrals
   Eigen::VectorXd scale;
   std::vector<int> quadratic_coordinates;  ///< of the averaged field
+  /// The brackets of each branch from the structure x = [q; u], Y = [0; b(q)], Z_0 = [N(q) u;
+  /// a(q, u)] quadratic in u (see calcOneSidedSeriesTerms) instead of nested finite differences.
+  bool structured_brackets = true;
+  int nq = 0;
+  /// D b(q) per branch and q (all nq columns, Richardson): shared by every x with that q (the
+  /// trim moves only velocities and U; the u-columns of a Jacobian keep q). Filled lazily.
+  struct ControlDerivativeCache;
+  std::shared_ptr<ControlDerivativeCache> control_derivatives;
+  /// A new, empty cache (to share between fields of one system, see FirstOrderOptions).
+  /// full_at empty: the full D b at every q (cached). Otherwise only at these q (each reused by
+  /// many x: a trim's q, the operating point of a Jacobian); at any other q D b is taken along
+  /// the two directions needed only (two tableaus instead of nq, not cached): a Jacobian's
+  /// q-columns visit every q once.
+  static std::shared_ptr<ControlDerivativeCache> makeControlDerivativeCache(
+      const std::vector<Eigen::VectorXd>& full_at = {});
+  LieBracketOptions bracket;  ///< steps of the brackets (and of D b in the structured form)
 };
 OneSidedSeriesFields makeOneSidedSeriesFields(const SwitchedMechanicalSystem& sys,
                                               const PeriodicInput& input,
@@ -136,6 +152,14 @@ struct SeriesAverageTerms {
   VectorEstimate double_bracket_term;  ///< <s^2/2> [Y,[Y,Z_0]] or sum mu2 [...]
   VectorEstimate average;              ///< their sum
 };
+/// One-sided terms at x. With fields.structured_brackets (the default) each branch's brackets
+/// come from the mechanical structure (ANALYSIS.md "Lie brackets": along u every branch field
+/// is exactly quadratic), with d1 = D_u Z_0 b and d2 = D_u^2 Z_0 (b, b) taken exactly by a
+/// central first and second difference along [0; b] with a large step (checked against the
+/// half step), and D b (a q-derivative) by the Richardson tableau along two directions only:
+///   [Y, Z_0]      = d1 - [0; D b (N u)],        N u = the q rows of Z_0,
+///   [Y, [Y, Z_0]] = d2 - 2 [0; D b (N b)],      N b = the q rows of d1,
+/// the same fields as the nested brackets of the generic form, at about 1/6 of its cost.
 SeriesAverageTerms calcOneSidedSeriesTerms(const OneSidedSeriesFields& fields,
                                            const Eigen::VectorXd& x);
 SeriesAverageTerms calcSmoothedSeriesTerms(const SmoothedSeriesFields& fields,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -225,14 +227,63 @@ SwitchedFlow::SwitchedFlow(MechanicalPullbackSystem sys, Eigen::VectorXd x,
   }
 }
 
+struct MechanicalPullbackSystem::ControlCache {
+  struct Entry {
+    Eigen::VectorXd b;
+    bool has_derivative = false;
+    Eigen::MatrixXd db;
+    Eigen::MatrixXd db_error;
+  };
+  // Key: the branch and the bit patterns of q.
+  std::map<std::pair<std::vector<int>, std::vector<std::uint64_t>>, Entry> entries;
+  static constexpr size_t kMaxEntries = 1024;
+};
+
+std::shared_ptr<MechanicalPullbackSystem::ControlCache>
+MechanicalPullbackSystem::makeControlCache() {
+  return std::make_shared<ControlCache>();
+}
+
 SwitchedFlow::Branch& SwitchedFlow::getBranch(const std::vector<int>& sigma, bool with_derivative) {
+  using CacheKey = std::pair<std::vector<int>, std::vector<std::uint64_t>>;
+  auto makeCacheKey = [&] {
+    std::vector<std::uint64_t> q(static_cast<size_t>(sys_.nq));
+    for (int i = 0; i < sys_.nq; ++i) std::memcpy(&q[i], &x_(i), sizeof(double));
+    return CacheKey(sigma, std::move(q));
+  };
+  // Stores a branch in the shared cache when it holds more than the cache does.
+  auto store = [&](const Branch& branch) {
+    if (!sys_.control_cache) return;
+    auto& entries = sys_.control_cache->entries;
+    CacheKey key = makeCacheKey();
+    auto c = entries.find(key);
+    if (c != entries.end() && (c->second.has_derivative || !branch.has_derivative)) return;
+    if (c == entries.end() &&
+        entries.size() >= MechanicalPullbackSystem::ControlCache::kMaxEntries) {
+      entries.clear();
+    }
+    entries[std::move(key)] = {branch.b, branch.has_derivative, branch.db, branch.db_error};
+  };
   auto it = branches_.find(sigma);
   if (it == branches_.end()) {
     Branch branch;
-    branch.b = sys_.control_velocity(x_, sigma);
-    ++control_evaluations_;
-    if (branch.b.size() != sys_.nu) {
-      throw std::runtime_error("MechanicalPullbackSystem: control_velocity has the wrong size");
+    const MechanicalPullbackSystem::ControlCache::Entry* cached = nullptr;
+    if (sys_.control_cache) {
+      const auto c = sys_.control_cache->entries.find(makeCacheKey());
+      if (c != sys_.control_cache->entries.end()) cached = &c->second;
+    }
+    if (cached) {
+      branch.b = cached->b;
+      branch.has_derivative = cached->has_derivative;
+      branch.db = cached->db;
+      branch.db_error = cached->db_error;
+    } else {
+      branch.b = sys_.control_velocity(x_, sigma);
+      ++control_evaluations_;
+      if (branch.b.size() != sys_.nu) {
+        throw std::runtime_error("MechanicalPullbackSystem: control_velocity has the wrong size");
+      }
+      store(branch);
     }
     it = branches_.emplace(sigma, std::move(branch)).first;
   }
@@ -263,6 +314,7 @@ SwitchedFlow::Branch& SwitchedFlow::getBranch(const std::vector<int>& sigma, boo
       }
     }
     branch.has_derivative = true;
+    store(branch);
   }
   return branch;
 }

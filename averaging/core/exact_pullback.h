@@ -93,6 +93,13 @@ struct MechanicalPullbackSystem {
       biased_drift;
   /// Per-coordinate scales (nq + nu, > 0): steps of the Db derivatives.
   Eigen::VectorXd scale;
+  /// Optional: b(q, sigma) and D b per branch and q (bitwise), shared by every SwitchedFlow of
+  /// this system (b depends on q only, and q does not move along the flow): a trim moves only
+  /// velocities and U, the velocity columns of a Jacobian keep q. makeControlCache() gives an
+  /// empty one; copies of the system share it. Empty: nothing is cached across x.
+  struct ControlCache;
+  std::shared_ptr<ControlCache> control_cache;
+  static std::shared_ptr<ControlCache> makeControlCache();
 
   int size() const { return nq + nu; }
 };

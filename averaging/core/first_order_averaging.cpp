@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <map>
 #include <stdexcept>
 
 namespace flapbody::averaging {
@@ -27,7 +31,28 @@ double calcSecondPrimitive(const PeriodicInput& input, double t) {
   return sum;
 }
 
+// x as its bit patterns: a key that tells -0.0 from 0.0 and orders NaNs.
+std::vector<std::uint64_t> makeKey(const Eigen::VectorXd& x) {
+  std::vector<std::uint64_t> key(static_cast<size_t>(x.size()));
+  for (Eigen::Index i = 0; i < x.size(); ++i) std::memcpy(&key[i], &x(i), sizeof(double));
+  return key;
+}
+
 }  // namespace
+
+struct FirstOrderAveraging::TermCache {
+  std::function<PointTerms(const Eigen::VectorXd&)> compute;
+  std::map<std::vector<std::uint64_t>, PointTerms> entries;
+  static constexpr size_t kMaxEntries = 1 << 14;
+
+  const PointTerms& get(const Eigen::VectorXd& x) {
+    std::vector<std::uint64_t> key = makeKey(x);
+    const auto it = entries.find(key);
+    if (it != entries.end()) return it->second;
+    if (entries.size() >= kMaxEntries) entries.clear();
+    return entries.emplace(std::move(key), compute(x)).first->second;
+  }
+};
 
 AveragingMethod parseAveragingMethod(const std::string& name) {
   if (name == "exact") return AveragingMethod::Exact;
@@ -98,9 +123,20 @@ FirstOrderAveraging::FirstOrderAveraging(const SwitchedMechanicalSystem& sys,
   if (sys_.scale.size() != sys_.size()) sys_.scale = Eigen::VectorXd::Ones(sys_.size());
   if (options.method == AveragingMethod::Exact) {
     pullback_ = makePullbackSystem(sys_, options.exact_speed_model, input.getMean());
+    pullback_.control_cache = options.pullback_control_cache
+                                  ? options.pullback_control_cache
+                                  : MechanicalPullbackSystem::makeControlCache();
   } else if (options.construction == SeriesConstruction::OneSided) {
-    one_sided_ = std::make_shared<const OneSidedSeriesFields>(
-        makeOneSidedSeriesFields(sys_, input, options.series, options.exact));
+    one_sided_ = std::make_shared<const OneSidedSeriesFields>([&] {
+      OneSidedSeriesFields f = makeOneSidedSeriesFields(sys_, input, options.series, options.exact);
+      if (options.control_derivative_cache) {
+        f.control_derivatives = options.control_derivative_cache;
+      }
+      f.flow_system.control_cache = options.pullback_control_cache
+                                        ? options.pullback_control_cache
+                                        : MechanicalPullbackSystem::makeControlCache();
+      return f;
+    }());
   } else {
     if (!(options.smoothing > 0)) {
       throw std::invalid_argument(
@@ -109,6 +145,39 @@ FirstOrderAveraging::FirstOrderAveraging(const SwitchedMechanicalSystem& sys,
     smoothed_ = std::make_shared<const SmoothedSeriesFields>(
         makeSmoothedSeriesFields(sys_, input, options.smoothing, options.series));
   }
+  if (!smoothed_) {
+    cache_ = std::make_shared<TermCache>();
+    if (one_sided_) {
+      auto fields = one_sided_;
+      cache_->compute = [fields](const Eigen::VectorXd& x) {
+        const SeriesAverageTerms t = calcOneSidedSeriesTerms(*fields, x);
+        PointTerms p;
+        for (const VectorEstimate* e :
+             {&t.average, &t.drift_term, &t.single_bracket_term, &t.double_bracket_term}) {
+          p.fields.push_back(FieldValue{e->value, e->error});
+        }
+        return p;
+      };
+    } else {
+      const MechanicalPullbackSystem sys_p = pullback_;
+      const PeriodicInput in = input_;
+      const ExactPullbackOptions eo = options_.exact;
+      cache_->compute = [sys_p, in, eo](const Eigen::VectorXd& x) {
+        const ExactPullbackResult r = calcExactPullbackAverage(sys_p, in, x, eo);
+        PointTerms p;
+        for (const VectorEstimate* e :
+             {&r.average, &r.mean_drift_along_flow, &r.pullback_correction}) {
+          p.fields.push_back(FieldValue{e->value, e->error});
+        }
+        return p;
+      };
+    }
+  }
+}
+
+const FirstOrderAveraging::PointTerms& FirstOrderAveraging::getPointTerms(
+    const Eigen::VectorXd& x) const {
+  return cache_->get(x);
 }
 
 FirstOrderAverage FirstOrderAveraging::calcAverage(const Eigen::VectorXd& x) const {
@@ -150,8 +219,19 @@ FirstOrderAverage FirstOrderAveraging::calcAverage(const Eigen::VectorXd& x) con
 
 VectorField FirstOrderAveraging::makeField() const {
   if (smoothed_) return smoothed_->series.average;
-  if (one_sided_) return makeOneSidedAverageField(*one_sided_);
-  return makeExactAverageField(pullback_, input_, options_.exact);
+  return makeCachedField(0);
+}
+
+VectorField FirstOrderAveraging::makeCachedField(int index) const {
+  auto cache = cache_;
+  const int n = sys_.size();
+  VectorField field = VectorField::fromFunctionWithError(
+      n, [cache, index](const Eigen::VectorXd& x) { return cache->get(x).fields.at(index); });
+  if (one_sided_) {
+    return field.withScale(one_sided_->scale)
+        .withQuadraticCoordinates(one_sided_->quadratic_coordinates);
+  }
+  return field.withScale(sys_.scale);
 }
 
 VectorField FirstOrderAveraging::makeTermField(int term) const {
@@ -178,32 +258,7 @@ VectorField FirstOrderAveraging::makeTermField(int term) const {
         .withScale(field.getScale())
         .withQuadraticCoordinates(field.getQuadraticCoordinates());
   }
-  if (one_sided_) {
-    auto fields = one_sided_;
-    return VectorField::fromFunctionWithError(
-               n,
-               [fields, term](const Eigen::VectorXd& x) {
-                 const SeriesAverageTerms t = calcOneSidedSeriesTerms(*fields, x);
-                 const VectorEstimate& e = term == 0   ? t.drift_term
-                                           : term == 1 ? t.single_bracket_term
-                                                       : t.double_bracket_term;
-                 return FieldValue{e.value, e.error};
-               })
-        .withScale(fields->scale)
-        .withQuadraticCoordinates(fields->quadratic_coordinates);
-  }
-  const MechanicalPullbackSystem sys = pullback_;
-  const PeriodicInput input = input_;
-  const ExactPullbackOptions options = options_.exact;
-  return VectorField::fromFunctionWithError(
-             n,
-             [sys, input, options, term](const Eigen::VectorXd& x) {
-               const ExactPullbackResult r = calcExactPullbackAverage(sys, input, x, options);
-               const VectorEstimate& e =
-                   term == 0 ? r.mean_drift_along_flow : r.pullback_correction;
-               return FieldValue{e.value, e.error};
-             })
-      .withScale(sys_.scale);
+  return makeCachedField(term + 1);
 }
 
 FirstOrderAverage calcFirstOrderAverage(const SwitchedMechanicalSystem& sys,

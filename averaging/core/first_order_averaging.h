@@ -60,6 +60,14 @@ struct FirstOrderOptions {
   SeriesOptions series;
   /// Quadrature and flow options of the exact method (the flow options also serve one-sided).
   ExactPullbackOptions exact;
+  /// One-sided series: the cache of D b(q) per branch and q. It depends on the system only (not
+  /// on the input), so averagings of one system at different U (a trim) may share one: set it
+  /// (std::make_shared<OneSidedSeriesFields::ControlDerivativeCache>()) in the options they
+  /// copy. Empty: each FirstOrderAveraging has its own.
+  std::shared_ptr<OneSidedSeriesFields::ControlDerivativeCache> control_derivative_cache;
+  /// b(q) and D b(q) of the flows (exact pullback and the one-sided weights), shared the same
+  /// way (MechanicalPullbackSystem::makeControlCache()). Empty: each averaging has its own.
+  std::shared_ptr<MechanicalPullbackSystem::ControlCache> pullback_control_cache;
 };
 
 struct FirstOrderAverage {
@@ -101,7 +109,21 @@ class FirstOrderAveraging {
   long getSystemEvaluations() const { return *evaluations_; }
   const FirstOrderOptions& getOptions() const { return options_; }
 
+  /// The terms at one x, as makeField and makeTermField see them: [0] the average, then the
+  /// terms in makeTermField order (exact and one-sided series; empty otherwise).
+  struct PointTerms {
+    std::vector<FieldValue> fields;
+  };
+
  private:
+  // Exact and one-sided: every field made here reads its value from a cache keyed on x
+  // (bitwise), so Lambda_1 and its terms at one x cost one evaluation: the term Jacobians
+  // visit the same points as the Jacobian of Lambda_1 (the same steps along the same columns).
+  struct TermCache;
+  const PointTerms& getPointTerms(const Eigen::VectorXd& x) const;
+  VectorField makeCachedField(int index) const;
+  std::shared_ptr<TermCache> cache_;
+
   FirstOrderOptions options_;
   SwitchedMechanicalSystem sys_;  // evaluate wrapped with a counter
   PeriodicInput input_;

@@ -1,0 +1,45 @@
+// Benchmarks of the first-order averaging of the hawkmoth (averaging/adapter/averaged_hover.h):
+// the analysis of `flapbody stability urdf/hawkmoth.urdf` as calcAveragedStability does it
+// (trim of U and the velocities, A = D Lambda_1 with its error, the term Jacobians,
+// eigen-analysis), once with the one-sided series method and once with the exact pullback.
+// The counter "evaluations" is the number of SwitchedMechanicalSystem::evaluate calls (one
+// Simbody realize(Acceleration) each, about 10 us) per analysis.
+#include <benchmark/benchmark.h>
+
+#include "averaging/adapter/averaged_hover.h"
+#include "plugin/flap_model.h"
+#include "plugin/model_description.h"
+
+namespace {
+
+const std::string kModel = std::string(FLAPBODY_SOURCE_DIR) + "/urdf/hawkmoth.urdf";
+
+void analyze(benchmark::State& st, flapbody::averaging::AveragingMethod method) {
+  const flapbody::FlapModel model = flapbody::FlapModel::build(flapbody::readModelFile(kModel));
+  flapbody::averaging::AveragingSettings s;
+  s.method = method;
+  long evaluations = 0;
+  for (auto _ : st) {
+    const flapbody::averaging::AveragedStability a =
+        flapbody::averaging::calcAveragedStability(model, s);
+    evaluations = a.system_evaluations;
+    benchmark::DoNotOptimize(a.stability.jacobian.value(0, 0));
+  }
+  st.counters["evaluations"] = static_cast<double>(evaluations);
+}
+
+void BM_HawkmothFirstOrder_SeriesOneSided(benchmark::State& st) {
+  analyze(st, flapbody::averaging::AveragingMethod::Series);
+}
+void BM_HawkmothFirstOrder_Exact(benchmark::State& st) {
+  analyze(st, flapbody::averaging::AveragingMethod::Exact);
+}
+
+}  // namespace
+
+BENCHMARK(BM_HawkmothFirstOrder_SeriesOneSided)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_HawkmothFirstOrder_Exact)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+BENCHMARK_MAIN();
