@@ -2,6 +2,7 @@
 // Options shared by `flapbody trim` and `flapbody stability`, and their JSON writers.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,20 @@ struct AveragingCliOptions {
 void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U);
 /// Validated settings; std::invalid_argument names the option.
 averaging::AveragingSettings toSettings(const AveragingCliOptions& o);
+
+/// Runs `f`, prefixing "--at: " to operating-point errors (unknown coordinate, bad NAME=VALUE).
+template <class F>
+auto withAtContext(const AveragingCliOptions& o, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (!o.at.empty() &&
+        (what.rfind("unknown coordinate", 0) == 0 || what.find("NAME=VALUE") != std::string::npos))
+      throw std::invalid_argument("--at: " + what);
+    throw;
+  }
+}
 
 nlohmann::json toJson(const Eigen::MatrixXd& m);
 nlohmann::json toJson(const Eigen::VectorXd& v);

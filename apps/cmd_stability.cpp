@@ -47,17 +47,8 @@ void run(const StabilityCli& o) {
                                 ": only first-order averaging is available in this version");
   const FlapModel model = loadModel(o.model);
   const averaging::AveragingSettings s = toSettings(o);
-  averaging::AveragedStability a;
-  try {
-    a = averaging::calcAveragedStability(model, s);
-  } catch (const std::invalid_argument& e) {
-    // Operating-point errors come from --at: say so.
-    const std::string what = e.what();
-    if (!o.at.empty() &&
-        (what.rfind("unknown coordinate", 0) == 0 || what.find("NAME=VALUE") != std::string::npos))
-      throw std::invalid_argument("--at: " + what);
-    throw;
-  }
+  const averaging::AveragedStability a =
+      withAtContext(o, [&] { return averaging::calcAveragedStability(model, s); });
   const auto& st = a.stability;
 
   nlohmann::json j = trimJson(a.trim);

@@ -15,17 +15,8 @@ void run(const AveragingCliOptions& o) {
   const FlapModel model = loadModel(o.model);
   const averaging::AveragingSettings s = toSettings(o);
   if (s.U) throw std::invalid_argument("trim solves for U: --U is not an option of trim");
-  averaging::AveragedTrim t;
-  try {
-    t = averaging::calcAveragedTrim(model, s);
-  } catch (const std::invalid_argument& e) {
-    // Operating-point errors come from --at: say so.
-    const std::string what = e.what();
-    if (!o.at.empty() &&
-        (what.rfind("unknown coordinate", 0) == 0 || what.find("NAME=VALUE") != std::string::npos))
-      throw std::invalid_argument("--at: " + what);
-    throw;
-  }
+  const averaging::AveragedTrim t =
+      withAtContext(o, [&] { return averaging::calcAveragedTrim(model, s); });
   nlohmann::json j = trimJson(t);
   j["model"] = o.model;
   if (o.json) {

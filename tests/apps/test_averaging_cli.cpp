@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "../support/cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -31,34 +33,11 @@ const std::string kHawkmoth = kSourceDir + "/urdf/hawkmoth.urdf";
 // limit only turns a hang into a failure with a message (instead of ctest's 600 s).
 constexpr int kRunTimeoutSeconds = 300;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
-std::string quoteShell(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string testName() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(info->test_suite_name()) + "_" + info->name();
-}
-
-struct RunResult {
-  int status = -1;  ///< exit status (or -1 if not exited normally)
-  std::string out, err;
-};
+using flapbody::test::quoteShell;
+using flapbody::test::readFile;
+using flapbody::test::RunResult;
+using flapbody::test::testName;
+using flapbody::test::writeFile;
 
 /// Runs flapbody with `args`; `tag` makes the output file names unique (default: the test).
 RunResult runFlapbody(const std::string& args, const std::string& tag = "") {

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -33,34 +35,11 @@ constexpr double kValueRelTol = 1e-6;
 // Every run here takes well under a second (1 simulated cycle of the hawkmoth: ~0.4 s).
 constexpr int kRunTimeoutSeconds = 120;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
-std::string quoteShell(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string testName() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(info->test_suite_name()) + "_" + info->name();
-}
-
-struct RunResult {
-  int status = -1;  ///< exit status (or -1 if not exited normally)
-  std::string out, err;
-};
+using flapbody::test::quoteShell;
+using flapbody::test::readFile;
+using flapbody::test::RunResult;
+using flapbody::test::testName;
+using flapbody::test::writeFile;
 
 RunResult runFlapbody(const std::string& args) {
   const std::string base = kTmp + "/" + testName();
