@@ -123,6 +123,16 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     out.trim = solveTrimOrThrow(p, to);
     out.U = out.trim.parameters[0];
     out.state = out.trim.state;
+    // Switching velocities that the trim leaves at rounding level (about 1e-14 rad/s, of
+    // either sign) are put exactly on their surface: hover sits on phi-dot = 0, where a
+    // quantity is the mean of its one-sided limits (ANALYSIS.md). Left at +-1e-14, the exact
+    // Lambda_1, which jumps across phi-dot = 0, would make A depend on the sign of rounding.
+    constexpr double kOnSurface = 1e-9;  // relative to the rate scale; the trim's tolerance
+    for (int k : sys.switch_u) {
+      const int i = sys.nq + k;
+      if (std::abs(out.state[i]) <= kOnSurface * sys.scale[i]) out.state[i] = 0.0;
+    }
+    out.trim.state = out.state;
     out.epsilon = lambda(out.state, out.U).flap_excursion;
   }
   out.U_total = out.U * n_act;
