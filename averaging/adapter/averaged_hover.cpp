@@ -57,23 +57,19 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   requireActuated(model);
   AveragedTrim out;
   out.options = makeFirstOrderOptions(model, settings);
-  // D b(q) does not depend on U: one cache for the trim and the stability analysis after it.
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
   const SimbodyScales scales = getScales(model);
   out.state_names = sys.names;
   out.operating_point = getOperatingPoint(sys, settings.at);
-  // The series method (one-sided): b(q), D b(q) do not depend on U: one cache for the trim and
-  // the stability analysis after it. Not for the exact method: its trimmed switching
-  // velocities are zero up to rounding (about 1e-14 rad/s), and the exact Lambda_1 jumps across
-  // u_k = 0, so A at the trim depends on the sign of that rounding noise, which any change of
-  // the trim's floating-point path (reused derivatives among them) changes.
-  if (out.options.method == AveragingMethod::Series) {
-    // The full D b at the trim's q only (the operating point's positions: the trim moves only
-    // velocities and U, and A's velocity columns keep q).
-    out.options.control_derivative_cache =
-        OneSidedSeriesFields::makeControlDerivativeCache({out.operating_point.head(sys.nq)});
-    out.options.pullback_control_cache = MechanicalPullbackSystem::makeControlCache();
-  }
+  // b(q) and D b(q) do not depend on U: one cache for the trim and the stability analysis
+  // after it, both methods (the full D b at the trim's q: the trim moves only velocities and
+  // U, and A's velocity columns keep q). This is safe for the exact method because the
+  // trimmed switching velocities are put exactly on their surface below, so A no longer
+  // depends on the rounding of the trim's floating-point path (measured: A unchanged to 2e-11,
+  // 531k -> 400k evaluations).
+  out.options.control_derivative_cache =
+      OneSidedSeriesFields::makeControlDerivativeCache({out.operating_point.head(sys.nq)});
+  out.options.pullback_control_cache = MechanicalPullbackSystem::makeControlCache();
   const HoverFigures h = calcHoverFigures(model);
   out.U_eq19 = h.U_trim_eq19;
   const double n_act = static_cast<double>(model.getActuated().size());
