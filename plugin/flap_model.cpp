@@ -213,8 +213,7 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
   InputSettings input;
   if (desc.stroke) {
     input.omega = desc.stroke->getOmega();
-    input.amplitude = options.amplitude ? *options.amplitude
-                                        : desc.stroke->amplitude.value_or(0.0);
+    input.amplitude = options.amplitude ? *options.amplitude : desc.stroke->amplitude.value_or(0.0);
     input.bias = desc.stroke->bias;
     input.harmonics_cos = desc.stroke->harmonics_cos;
     input.harmonics_sin = desc.stroke->harmonics_sin;
@@ -244,8 +243,9 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
     if (!w.pitch_joint.empty()) info.pitch_mobilizer = m.joint_mobilizer.at(w.pitch_joint);
     auto mit = motion_of.find(w.pitch_joint);
     if (mit != motion_of.end()) info.pitch_motion = mit->second;
-    info.lift_slope =
-        w.lift_slope_given ? w.lift_slope : calcLiftingLineLiftSlope(info.planform->getAspectRatio());
+    info.lift_slope = w.lift_slope_given
+                          ? w.lift_slope
+                          : calcLiftingLineLiftSlope(info.planform->getAspectRatio());
     const LinkDescription* wl = desc.findLink(w.link);
     info.mass = wl->inertial ? wl->inertial->mass : 0.0;
 
@@ -307,10 +307,16 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
     const int q0 = mb.getFirstQIndex(m.default_state), u0 = mb.getFirstUIndex(m.default_state);
     std::vector<std::string> sub;
     switch (j->type) {
-      case JointType::Fixed: break;
-      case JointType::Planar: sub = {".rot", ".x", ".y"}; break;
-      case JointType::Floating: sub = {".rx", ".ry", ".rz", ".x", ".y", ".z"}; break;
-      default: sub = {""};
+      case JointType::Fixed:
+        break;
+      case JointType::Planar:
+        sub = {".rot", ".x", ".y"};
+        break;
+      case JointType::Floating:
+        sub = {".rx", ".ry", ".rz", ".x", ".y", ".z"};
+        break;
+      default:
+        sub = {""};
     }
     for (size_t k = 0; k < sub.size(); ++k) {
       q_name[q0 + static_cast<int>(k)] = j->name + sub[k];
@@ -326,7 +332,8 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
     m.free_u.push_back(u);
     m.state_names.push_back(u_name.at(u));
   }
-  for (auto& w : m.wings) w.flap_u = m.matter.getMobilizedBody(w.flap_mobilizer).getFirstUIndex(m.default_state);
+  for (auto& w : m.wings)
+    w.flap_u = m.matter.getMobilizedBody(w.flap_mobilizer).getFirstUIndex(m.default_state);
 
   // Validation at rest: finite accelerations, and name the joint whose are not.
   sb::State s = m.default_state;
@@ -407,6 +414,24 @@ void FlapModel::setStrokeSign(sb::State& s, int wing, int sign) const {
   if (w.pitch_motion) flapbody::setStrokeSign(impl_->system, *w.pitch_motion, s, sign);
 }
 
+void FlapModel::setStrokeSigns(sb::State& s, const std::vector<int>& sign_per_wing) const {
+  if (static_cast<int>(sign_per_wing.size()) != getNumWings())
+    throw std::invalid_argument("setStrokeSigns: " + std::to_string(sign_per_wing.size()) +
+                                " signs for " + std::to_string(getNumWings()) + " wings");
+  bool changed = false;
+  for (int w = 0; w < getNumWings(); ++w) {
+    const PitchScheduleMotionImpl* motion = getWing(w).pitch_motion;
+    const int sign = sign_per_wing[w];
+    if (!motion || sign == 0 || motion->getSign(s) == (sign > 0 ? 1 : -1)) continue;
+    motion->setSign(s, sign);
+    changed = true;
+  }
+  if (changed) {
+    impl_->system.realize(s, sb::Stage::Time);
+    impl_->system.prescribe(s);
+  }
+}
+
 double FlapModel::getWingPitch(const sb::State& s, int wing) const {
   const WingInfo& w = getWing(wing);
   if (!w.pitch_mobilizer.isValid()) return 0;
@@ -416,9 +441,15 @@ double FlapModel::getWingPitch(const sb::State& s, int wing) const {
 const std::vector<const StrokeReversalHandler*>& FlapModel::getReversalHandlers() const {
   return impl_->handlers;
 }
-const std::vector<sb::MobilizedBodyIndex>& FlapModel::getActuated() const { return impl_->actuated; }
-const std::vector<std::string>& FlapModel::getActuatedNames() const { return impl_->actuated_names; }
-const InputSettings& FlapModel::getInput(const sb::State& s) const { return impl_->input->getSettings(s); }
+const std::vector<sb::MobilizedBodyIndex>& FlapModel::getActuated() const {
+  return impl_->actuated;
+}
+const std::vector<std::string>& FlapModel::getActuatedNames() const {
+  return impl_->actuated_names;
+}
+const InputSettings& FlapModel::getInput(const sb::State& s) const {
+  return impl_->input->getSettings(s);
+}
 InputSettings& FlapModel::updInput(sb::State& s) const { return impl_->input->updSettings(s); }
 bool FlapModel::hasAerodynamics() const { return impl_->aero != nullptr; }
 

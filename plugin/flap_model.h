@@ -84,7 +84,10 @@ class FlapModel {
   const WingInfo& getWing(int i) const;
   int getStrokeSign(const SimTK::State& s, int wing) const;       ///< +1 down, -1 up
   void setStrokeSign(SimTK::State& s, int wing, int sign) const;  ///< re-prescribes q
-  double getWingPitch(const SimTK::State& s, int wing) const;     ///< eta = q of pitch joint
+  /// Sets every wing's branch at once (sign_per_wing: +1, -1, or 0 to leave a wing as it is)
+  /// and re-prescribes the pitch q once, only if a sign changed (one Time-stage realize).
+  void setStrokeSigns(SimTK::State& s, const std::vector<int>& sign_per_wing) const;
+  double getWingPitch(const SimTK::State& s, int wing) const;  ///< eta = q of pitch joint
   const std::vector<const StrokeReversalHandler*>& getReversalHandlers() const;
 
   // ---- input ----

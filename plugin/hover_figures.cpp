@@ -18,7 +18,7 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
   h.m_v = model.getTotalMass();
 
   SimTK::State s = model.getDefaultState();
-  for (int w = 0; w < h.num_wings; ++w) model.setStrokeSign(s, w, +1);
+  model.setStrokeSigns(s, std::vector<int>(h.num_wings, +1));
   model.getSystem().realize(s, SimTK::Stage::Position);
   SimTK::Matrix M;
   model.getMatter().calcM(s, M);

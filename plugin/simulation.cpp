@@ -25,12 +25,13 @@ void setBranchesFromState(const FlapModel& model, sb::State& s) {
   // The sign of phi-dot, or on the switching surface the side the input pushes to.
   const double tau0 = model.getInput(s).calcTorque(s.getTime());
   const sb::Vector b = calcInputResponse(model, s);
+  std::vector<int> signs(model.getNumWings());
   for (int w = 0; w < model.getNumWings(); ++w) {
     const WingInfo& wing = model.getWing(w);
     const double u = s.getU()[wing.flap_u];
-    const int sign = u > 0 ? 1 : (u < 0 ? -1 : (b[wing.flap_u] * tau0 >= 0 ? 1 : -1));
-    model.setStrokeSign(s, w, sign);
+    signs[w] = u > 0 ? 1 : (u < 0 ? -1 : (b[wing.flap_u] * tau0 >= 0 ? 1 : -1));
   }
+  model.setStrokeSigns(s, signs);
   model.getSystem().realize(s, sb::Stage::Velocity);
 }
 

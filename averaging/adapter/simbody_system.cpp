@@ -75,22 +75,14 @@ struct Evaluator {
     for (int i = 0; i < nq; ++i) q[free_q[i]] = x[i];
     sb::Vector& u = state.updU();
     for (int i = 0; i < nu; ++i) u[free_u[i]] = x[nq + i];
-    // Branches: only a change re-prescribes the pitch q (Stage::Time and prescribe(), once
-    // for all wings; plugin/stroke_reversal.h).
-    bool changed = false;
+    // Branches: only a change re-prescribes the pitch q (once for all wings).
+    std::vector<int> pitch_sign(model.getNumWings(), 0);
     for (size_t k = 0; k < sigma.size(); ++k) {
       const int w = switch_wing[k];
-      const PitchScheduleMotionImpl& motion = *model.getWing(w).pitch_motion;
-      if (motion.getSign(state) != sigma[k]) {
-        motion.setSign(state, sigma[k]);
-        changed = true;
-      }
+      pitch_sign[w] = sigma[k];
       speed_sigma[w] = sigma[k];
     }
-    if (changed) {
-      model.getSystem().realize(state, sb::Stage::Time);
-      model.getSystem().prescribe(state);
-    }
+    model.setStrokeSigns(state, pitch_sign);
     // Constant input and speed model (Stage::Dynamics).
     InputSettings& input = model.updInput(state);
     input.override_active = true;

@@ -205,26 +205,7 @@ SwitchedFlow::SwitchedFlow(MechanicalPullbackSystem sys, Eigen::VectorXd x,
     : sys_(std::move(sys)), x_(std::move(x)), options_(std::move(options)) {
   checkPullbackSystem(sys_, x_);
   if (sys_.scale.size() == 0) sys_.scale = Eigen::VectorXd::Ones(sys_.size());
-  const int m = static_cast<int>(sys_.switch_u.size());
-  std::vector<int> sigma(m, 1);
-  std::vector<int> on_surface;
-  for (int k = 0; k < m; ++k) {
-    const double v = x_(sys_.nq + sys_.switch_u[k]);
-    if (v > 0) {
-      sigma[k] = 1;
-    } else if (v < 0) {
-      sigma[k] = -1;
-    } else {
-      on_surface.push_back(k);
-    }
-  }
-  const int combinations = 1 << on_surface.size();
-  for (int c = 0; c < combinations; ++c) {
-    for (size_t i = 0; i < on_surface.size(); ++i) {
-      sigma[on_surface[i]] = ((c >> i) & 1) ? -1 : 1;
-    }
-    start_branches_.push_back(sigma);
-  }
+  start_branches_ = listSurfaceBranches(sys_.nq, sys_.switch_u, x_);
 }
 
 struct MechanicalPullbackSystem::ControlCache {

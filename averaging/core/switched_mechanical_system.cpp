@@ -48,16 +48,25 @@ Eigen::VectorXd evaluateChecked(const SwitchedMechanicalSystem& sys, const Eigen
   return f;
 }
 
-// Mean over the 2^m branches that agree with the signs of x off the surfaces and take both
-// signs for the m switches sitting exactly on their surfaces.
+// Mean over the branches of listSurfaceBranches.
 template <typename BranchFunction>
 Eigen::VectorXd calcSurfaceMean(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x,
                                 BranchFunction&& branch_value) {
-  const int m = static_cast<int>(sys.switch_u.size());
+  const auto branches = listSurfaceBranches(sys.nq, sys.switch_u, x);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(sys.size());
+  for (const auto& sigma : branches) sum += branch_value(sigma);
+  return sum / static_cast<double>(branches.size());
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> listSurfaceBranches(int nq, const std::vector<int>& switch_u,
+                                                  const Eigen::VectorXd& x) {
+  const int m = static_cast<int>(switch_u.size());
   std::vector<int> sigma(m, 1);
   std::vector<int> on_surface;
   for (int k = 0; k < m; ++k) {
-    const double v = x(sys.nq + sys.switch_u[k]);
+    const double v = x(nq + switch_u[k]);
     if (v > 0) {
       sigma[k] = 1;
     } else if (v < 0) {
@@ -66,18 +75,14 @@ Eigen::VectorXd calcSurfaceMean(const SwitchedMechanicalSystem& sys, const Eigen
       on_surface.push_back(k);
     }
   }
+  std::vector<std::vector<int>> branches;
   const int combinations = 1 << on_surface.size();
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(sys.size());
   for (int c = 0; c < combinations; ++c) {
-    for (size_t i = 0; i < on_surface.size(); ++i) {
-      sigma[on_surface[i]] = ((c >> i) & 1) ? -1 : 1;
-    }
-    sum += branch_value(sigma);
+    for (size_t i = 0; i < on_surface.size(); ++i) sigma[on_surface[i]] = ((c >> i) & 1) ? -1 : 1;
+    branches.push_back(sigma);
   }
-  return sum / combinations;
+  return branches;
 }
-
-}  // namespace
 
 Eigen::VectorXd calcDrift(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x,
                           SpeedModel model) {

@@ -29,18 +29,18 @@ namespace flapbody::averaging {
 enum class SpeedModel { Physical, Branch };
 
 struct SwitchedMechanicalSystem {
-  int nq = 0;                       ///< positions
-  int nu = 0;                       ///< velocities
-  std::vector<std::string> names;   ///< nq + nu coordinate names (q names, then u names)
-  std::vector<int> switch_u;        ///< indices into u (0..nu-1) of the switching velocities
-  std::vector<int> actuated_u;      ///< indices into u of the actuated joints (information)
+  int nq = 0;                      ///< positions
+  int nu = 0;                      ///< velocities
+  std::vector<std::string> names;  ///< nq + nu coordinate names (q names, then u names)
+  std::vector<int> switch_u;       ///< indices into u (0..nu-1) of the switching velocities
+  std::vector<int> actuated_u;     ///< indices into u of the actuated joints (information)
 
   /// f(x, sigma, tau, model): x-dot (dimension nq + nu) at state x with the branch sigma
   /// forced (size switch_u.size(), entries +1/-1, regardless of the signs in x), constant
   /// input tau on every actuated joint, and the given speed model. Need not be re-entrant
   /// (the Simbody adapter reuses one State): call it from one thread.
-  std::function<Eigen::VectorXd(const Eigen::VectorXd& x, const std::vector<int>& sigma,
-                                double tau, SpeedModel model)>
+  std::function<Eigen::VectorXd(const Eigen::VectorXd& x, const std::vector<int>& sigma, double tau,
+                                SpeedModel model)>
       evaluate;
 
   /// Per-coordinate scales (nq + nu, > 0) for finite-difference steps.
@@ -48,6 +48,12 @@ struct SwitchedMechanicalSystem {
 
   int size() const { return nq + nu; }
 };
+
+/// The branches that the surface rule averages over at x: sigma_k = sign(u[switch_u[k]]) off
+/// the surfaces, and both signs for every switch sitting exactly on its surface (2^m branches
+/// for m such switches). nq: positions in x; switch_u: indices into u.
+std::vector<std::vector<int>> listSurfaceBranches(int nq, const std::vector<int>& switch_u,
+                                                  const Eigen::VectorXd& x);
 
 /// Z(x) of the physical model with sigma from the signs of x (means on the surfaces).
 Eigen::VectorXd calcDrift(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x,

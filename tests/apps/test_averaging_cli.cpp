@@ -41,18 +41,8 @@ using flapbody::test::writeFile;
 
 /// Runs flapbody with `args`; `tag` makes the output file names unique (default: the test).
 RunResult runFlapbody(const std::string& args, const std::string& tag = "") {
-  const std::string base = kTmp + "/averaging_cli_" + (tag.empty() ? testName() : tag);
-  const std::string out = base + ".stdout", err = base + ".stderr";
-  const std::string cmd = "timeout " + std::to_string(kRunTimeoutSeconds) + " " + quoteShell(kExe) +
-                          " " + args + " >" + quoteShell(out) + " 2>" + quoteShell(err) +
-                          " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = readFile(out);
-  r.err = readFile(err);
-  if (r.status == 124) ADD_FAILURE() << "timed out after " << kRunTimeoutSeconds << " s: " << cmd;
-  return r;
+  return flapbody::test::runCommand(
+      kExe, args, kTmp + "/averaging_cli_" + (tag.empty() ? testName() : tag), kRunTimeoutSeconds);
 }
 
 std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {

@@ -42,19 +42,7 @@ using flapbody::test::testName;
 using flapbody::test::writeFile;
 
 RunResult runFlapbody(const std::string& args) {
-  const std::string base = kTmp + "/" + testName();
-  const std::string out = base + ".stdout", err = base + ".stderr";
-  // timeout(1): a hang becomes a failure with a message instead of ctest's 600 s limit.
-  const std::string cmd = "timeout " + std::to_string(kRunTimeoutSeconds) + " " + quoteShell(kExe) +
-                          " " + args + " >" + quoteShell(out) + " 2>" + quoteShell(err) +
-                          " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = readFile(out);
-  r.err = readFile(err);
-  if (r.status == 124) ADD_FAILURE() << "timed out after " << kRunTimeoutSeconds << " s: " << cmd;
-  return r;
+  return flapbody::test::runCommand(kExe, args, kTmp + "/" + testName(), kRunTimeoutSeconds);
 }
 
 /// The shipped model, or (while urdf/hawkmoth.urdf is missing) one generated into the scratch

@@ -2,7 +2,9 @@
 // Test support for tests that run the real `flapbody` command: file helpers, shell quoting,
 // the current test's name (for unique scratch files) and the result of one run.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -40,5 +42,22 @@ struct RunResult {
   int status = -1;  ///< exit status (or -1 if not exited normally)
   std::string out, err;
 };
+
+/// Runs `exe args` under timeout(1) (a hang becomes a failure with a message instead of
+/// ctest's limit), stdout and stderr captured in `base`.stdout / .stderr.
+inline RunResult runCommand(const std::string& exe, const std::string& args,
+                            const std::string& base, int timeout_seconds) {
+  const std::string out = base + ".stdout", err = base + ".stderr";
+  const std::string cmd = "timeout " + std::to_string(timeout_seconds) + " " + quoteShell(exe) +
+                          " " + args + " >" + quoteShell(out) + " 2>" + quoteShell(err) +
+                          " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  r.out = readFile(out);
+  r.err = readFile(err);
+  if (r.status == 124) ADD_FAILURE() << "timed out after " << timeout_seconds << " s: " << cmd;
+  return r;
+}
 
 }  // namespace flapbody::test
