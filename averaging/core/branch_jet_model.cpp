@@ -108,8 +108,11 @@ BranchJetModel BranchJetModel::fit(const SwitchedMechanicalSystem& sys,
     Sample sm = takeSample(sys, sigma, qm, u0, hu, m.evaluations_);
     const double size = std::max(
         {centre.drift.cwiseAbs().maxCoeff(), centre.control.cwiseAbs().maxCoeff(), 1e-300});
-    const double change = std::max((sp.drift - sm.drift).cwiseAbs().maxCoeff(),
-                                   (sp.control - sm.control).cwiseAbs().maxCoeff());
+    // Against the centre, not +r against -r: a field even in q_k (cos q_k) changes too.
+    const double change = std::max({(sp.drift - centre.drift).cwiseAbs().maxCoeff(),
+                                    (sm.drift - centre.drift).cwiseAbs().maxCoeff(),
+                                    (sp.control - centre.control).cwiseAbs().maxCoeff(),
+                                    (sm.control - centre.control).cwiseAbs().maxCoeff()});
     if (change > options.irrelevance_tolerance * size) {
       m.relevant_.push_back(k);
       axis_samples.push_back({qp, sp});

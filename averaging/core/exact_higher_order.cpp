@@ -1,0 +1,589 @@
+#include "averaging/core/exact_higher_order.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "averaging/core/branch_constructions.h"
+
+namespace flapbody::averaging {
+
+namespace {
+
+// The interpolatory rule on the nodes x_i of [-1, 1]: weights w and the integration matrix
+// S_ij = int_(-1)^(x_i) l_j (l_j the Lagrange polynomials of the nodes), through the Legendre
+// basis: int_(-1)^x P_0 = x + 1, int_(-1)^x P_k = (P_(k+1) - P_(k-1)) / (2k + 1).
+struct InterpolatoryRule {
+  Eigen::VectorXd nodes;
+  Eigen::VectorXd weights;
+  Eigen::MatrixXd integration;
+};
+
+Eigen::VectorXd legendre(double x, int count) {
+  Eigen::VectorXd p(count);
+  p[0] = 1;
+  if (count > 1) p[1] = x;
+  for (int k = 1; k + 1 < count; ++k) p[k + 1] = ((2 * k + 1) * x * p[k] - k * p[k - 1]) / (k + 1);
+  return p;
+}
+
+InterpolatoryRule makeInterpolatoryRule(const Eigen::VectorXd& nodes) {
+  const int n = static_cast<int>(nodes.size());
+  Eigen::MatrixXd V(n, n), W(n, n);
+  auto integral = [n](double x) {
+    const Eigen::VectorXd p = legendre(x, n + 1);
+    Eigen::VectorXd w(n);
+    w[0] = x + 1;
+    for (int k = 1; k < n; ++k) w[k] = (p[k + 1] - p[k - 1]) / (2 * k + 1);
+    return w;
+  };
+  for (int i = 0; i < n; ++i) {
+    V.row(i) = legendre(nodes[i], n).transpose();
+    W.row(i) = integral(nodes[i]).transpose();
+  }
+  const Eigen::MatrixXd Vinv = V.inverse();
+  InterpolatoryRule r;
+  r.nodes = nodes;
+  r.integration = W * Vinv;
+  r.weights = (integral(1.0).transpose() * Vinv).transpose();
+  return r;
+}
+
+// Where each monomial of a jet space sits in the quadratic-in-u structure of a branch drift:
+// kind 0 (no velocity exponent), 1 (one velocity j), 2 (two velocities j <= k), -1 (more: its
+// coefficient must be zero for a branch field); q_part: the monomial with the velocity exponents
+// removed.
+struct QuadraticLayout {
+  std::vector<int> kind, j, k, q_part;
+};
+
+QuadraticLayout makeLayout(const JetSpace& space, int nq) {
+  QuadraticLayout l;
+  const int count = space.getMonomialCount();
+  const int n = space.getVariableCount();
+  for (int m = 0; m < count; ++m) {
+    std::vector<int> e = space.getExponents(m);
+    std::vector<int> us;
+    for (int v = nq; v < n; ++v)
+      for (int r = 0; r < e[v]; ++r) us.push_back(v - nq);
+    for (int v = nq; v < n; ++v) e[v] = 0;
+    l.q_part.push_back(space.findMonomial(e));
+    l.kind.push_back(us.size() > 2 ? -1 : static_cast<int>(us.size()));
+    l.j.push_back(us.size() >= 1 ? us[0] : -1);
+    l.k.push_back(us.size() >= 2 ? us[1] : -1);
+  }
+  return l;
+}
+
+Jet reciprocal(const Jet& f) {
+  const double v = f.getValue();
+  if (v == 0) throw std::domain_error("exact pullback jets: b_k = 0 at a crossing (no crossing)");
+  const int D = f.getSpace().getDegree();
+  std::vector<double> d(D + 1);
+  double factorial = 1;
+  for (int j = 0; j <= D; ++j) {
+    if (j > 0) factorial *= j;
+    d[j] = (j % 2 == 0 ? 1.0 : -1.0) * factorial / std::pow(v, j + 1);
+  }
+  return composeJet(f, d);
+}
+
+void zeroTopDegree(JetField& f) {
+  if (f.empty()) return;
+  const JetSpace& space = f[0].getSpace();
+  const int D = space.getDegree();
+  const int count = space.getMonomialCount();
+  // Graded order: the top degree is a tail of the coefficient vector.
+  int first = count;
+  while (first > 0) {
+    int d = 0;
+    for (int e : space.getExponents(first - 1)) d += e;
+    if (d < D) break;
+    --first;
+  }
+  for (Jet& j : f) j.getCoefficients().tail(count - first).setZero();
+}
+
+bool isZero(const Jet& j) { return j.getCoefficients().isZero(0); }
+
+}  // namespace
+
+struct ExactHigherOrderAveraging::Workspace {
+  const JetSpace& space;
+  Eigen::VectorXd x;
+  bool check = false;
+  double bias = 0;
+  QuadraticLayout layout;
+  std::vector<Jet> u;                              // the velocity variables u_k + d_(nq+k)
+  std::map<std::vector<int>, std::vector<Jet>> b;  // per branch: b(q) as jets (nu)
+  // Crossing instants whose gradient is nonzero in some direction (see calcAverages).
+  Eigen::VectorXd crossing_gradient;
+};
+
+struct ExactHigherOrderAveraging::Averages {
+  // [fine, coarse] x {Lambda_1, Lambda_2, Lambda_3 commutator, Lambda_3 integral}.
+  std::vector<JetField> fine, coarse;
+  double magnus = 0;
+  Eigen::VectorXd crossing_gradient;
+};
+
+ExactHigherOrderAveraging::ExactHigherOrderAveraging(const SwitchedMechanicalSystem& sys,
+                                                     const Eigen::VectorXd& x_fit,
+                                                     const ExactHigherOrderOptions& options)
+    : sys_(sys), x_fit_(x_fit), options_(options) {
+  if (x_fit.size() != sys.size())
+    throw std::invalid_argument("ExactHigherOrderAveraging: x_fit has a wrong size");
+  if (options.nodes < 4 || options.nodes % 2 != 0)
+    throw std::invalid_argument("ExactHigherOrderAveraging: nodes must be even and >= 4");
+  if (options.subdivisions < 1)
+    throw std::invalid_argument("ExactHigherOrderAveraging: subdivisions must be >= 1");
+}
+
+const BranchJetModel& ExactHigherOrderAveraging::getModel(const std::vector<int>& sigma) {
+  auto it = models_.find(sigma);
+  if (it == models_.end())
+    it = models_.emplace(sigma, BranchJetModel::fit(sys_, sigma, x_fit_, options_.fit)).first;
+  return it->second;
+}
+
+long ExactHigherOrderAveraging::getSystemEvaluations() const {
+  long e = 0;
+  for (const auto& [s, m] : models_) e += m.getEvaluations();
+  return e;
+}
+double ExactHigherOrderAveraging::getQuadraticDeviation() const {
+  double d = 0;
+  for (const auto& [s, m] : models_) d = std::max(d, m.getQuadraticDeviation());
+  return d;
+}
+double ExactHigherOrderAveraging::getFitResidual() const {
+  double d = 0;
+  for (const auto& [s, m] : models_) d = std::max(d, m.getFitResidual());
+  return d;
+}
+
+MechanicalPullbackSystem ExactHigherOrderAveraging::makeFittedPullbackSystem() {
+  // The crossing structure from the fitted b (the same b the jets use).
+  MechanicalPullbackSystem p;
+  p.nq = sys_.nq;
+  p.nu = sys_.nu;
+  p.switch_u = sys_.switch_u;
+  p.scale = sys_.scale;
+  const JetSpace value_space(sys_.size(), 0);
+  p.control_velocity = [this, value_space](const Eigen::VectorXd& x,
+                                           const std::vector<int>& sigma) {
+    return Eigen::VectorXd(
+        getJetValue(getModel(sigma).makeControlJet(value_space, x, false)).tail(sys_.nu));
+  };
+  p.biased_drift = [this, value_space](const Eigen::VectorXd& x, const std::vector<int>& sigma) {
+    return getJetValue(getModel(sigma).makeDriftJet(value_space, x, false));
+  };
+  return p;
+}
+
+JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluation& flow,
+                                                double s) {
+  const JetSpace& space = w.space;
+  const int nq = sys_.nq, nu = sys_.nu, n = sys_.size();
+  const int D = space.getDegree();
+  ++pullback_evaluations_;
+  auto branchJets = [&](const std::vector<int>& sigma) -> const std::vector<Jet>& {
+    auto it = w.b.find(sigma);
+    if (it == w.b.end()) {
+      const JetField y = getModel(sigma).makeControlJet(space, w.x, w.check);
+      it = w.b.emplace(sigma, std::vector<Jet>(y.begin() + nq, y.end())).first;
+    }
+    return it->second;
+  };
+  // Branches of the segments: sigma^0 = start, sigma^(j+1) = sigma^j with switch k_j flipped.
+  std::vector<std::vector<int>> sigma{flow.start_branch};
+  for (int k : flow.crossing_k) {
+    std::vector<int> next = sigma.back();
+    next[k] = -next[k];
+    sigma.push_back(next);
+  }
+  const int J = static_cast<int>(flow.crossing_k.size());
+  std::vector<const std::vector<Jet>*> B;
+  for (const auto& sg : sigma) B.push_back(&branchJets(sg));
+  std::vector<Jet> sj;
+  for (int j = 0; j < J; ++j) {
+    const int k = sys_.switch_u[flow.crossing_k[j]];
+    Jet num = w.u[k];
+    for (int i = 0; i < j; ++i) num.addProduct(1.0, sj[i], (*B[i])[k] - (*B[i + 1])[k]);
+    sj.push_back(-(num * reciprocal((*B[j])[k])));
+    const Eigen::VectorXd g = sj.back().getGradient();
+    for (int v = 0; v < n; ++v)
+      w.crossing_gradient[v] = std::max(w.crossing_gradient[v], std::abs(g[v]));
+  }
+  std::vector<Jet> U;
+  for (int k = 0; k < nu; ++k) {
+    Jet Uk = w.u[k];
+    Uk.addScaled(s, (*B[J])[k]);
+    for (int i = 0; i < J; ++i) Uk.addProduct(1.0, sj[i], (*B[i])[k] - (*B[i + 1])[k]);
+    U.push_back(Uk);
+  }
+  // Z_0 of the final branch at phi_s(x), composed with the flow's displacement E = U - U*.
+  Eigen::VectorXd xp = w.x;
+  std::vector<Jet> E;
+  for (int k = 0; k < nu; ++k) {
+    xp[nq + k] = U[k].getValue();
+    Jet e = U[k];
+    e.getCoefficients()[0] = 0;
+    E.push_back(e);
+  }
+  const BranchJetModel& model = getModel(sigma.back());
+  JetField zp = model.makeDriftJet(space, xp, w.check);
+  if (w.bias != 0) accumulate(zp, w.bias, model.makeControlJet(space, xp, w.check));
+  std::vector<Jet> EE;  // E_j E_k, j <= k
+  for (int j = 0; j < nu; ++j)
+    for (int k = j; k < nu; ++k) EE.push_back(E[j] * E[k]);
+  auto pairIndex = [nu](int j, int k) { return j * nu - j * (j - 1) / 2 + (k - j); };
+  JetField zc;
+  const int count = space.getMonomialCount();
+  for (int i = 0; i < n; ++i) {
+    Jet c0(space);
+    std::vector<Jet> L(nu, Jet(space)), H(EE.size(), Jet(space));
+    std::vector<char> hasL(nu, 0), hasH(EE.size(), 0);
+    const Eigen::VectorXd& c = zp[i].getCoefficients();
+    for (int m = 0; m < count; ++m) {
+      if (c[m] == 0) continue;
+      const int kind = w.layout.kind[m];
+      const int q = w.layout.q_part[m];
+      if (kind == 0) {
+        c0.getCoefficients()[q] += c[m];
+      } else if (kind == 1) {
+        L[w.layout.j[m]].getCoefficients()[q] += c[m];
+        hasL[w.layout.j[m]] = 1;
+      } else if (kind == 2) {
+        const int p = pairIndex(w.layout.j[m], w.layout.k[m]);
+        H[p].getCoefficients()[q] += c[m];
+        hasH[p] = 1;
+      } else {
+        throw std::logic_error("exact pullback jets: a branch drift with a cubic velocity term");
+      }
+    }
+    for (int j = 0; j < nu; ++j)
+      if (hasL[j]) c0.addProduct(1.0, L[j], E[j]);
+    for (size_t p = 0; p < EE.size(); ++p)
+      if (hasH[p]) c0.addProduct(1.0, H[p], EE[p]);
+    zc.push_back(c0);
+  }
+  // F = [Z_q; (dU/du)^-1 (Z_u - dU/dq Z_q)].
+  JetField F(zc.begin(), zc.begin() + nq);
+  std::vector<Jet> R;
+  for (int k = 0; k < nu; ++k) {
+    Jet r = zc[nq + k];
+    for (int i = 0; i < nq; ++i) {
+      Jet d = U[k].derivative(i);
+      if (!isZero(d) && !isZero(F[i])) r.addProduct(-1.0, d, F[i]);
+    }
+    R.push_back(r);
+  }
+  Eigen::MatrixXd M0(nu, nu);
+  std::vector<std::vector<Jet>> N(nu);
+  bool anyN = false;
+  for (int k = 0; k < nu; ++k)
+    for (int j = 0; j < nu; ++j) {
+      Jet d = U[k].derivative(nq + j);
+      M0(k, j) = d.getValue();
+      d.getCoefficients()[0] = 0;
+      anyN = anyN || !isZero(d);
+      N[k].push_back(d);
+    }
+  const Eigen::MatrixXd M0inv = M0.inverse();
+  auto apply = [&](const std::vector<Jet>& r) {
+    std::vector<Jet> out(nu, Jet(space));
+    for (int k = 0; k < nu; ++k)
+      for (int j = 0; j < nu; ++j)
+        if (M0inv(k, j) != 0) out[k].addScaled(M0inv(k, j), r[j]);
+    return out;
+  };
+  std::vector<Jet> Fu = apply(R);
+  for (int it = 0; anyN && it < D; ++it) {
+    std::vector<Jet> r = R;
+    for (int k = 0; k < nu; ++k)
+      for (int j = 0; j < nu; ++j)
+        if (!isZero(N[k][j])) r[k].addProduct(-1.0, N[k][j], Fu[j]);
+    Fu = apply(r);
+  }
+  for (const Jet& f : Fu) F.push_back(f);
+  zeroTopDegree(F);
+  return F;
+}
+
+JetField ExactHigherOrderAveraging::calcPullbackJet(const JetSpace& space, const Eigen::VectorXd& x,
+                                                    const PeriodicInput& input, double t,
+                                                    const std::vector<int>& start_branch,
+                                                    bool check_fit) {
+  Workspace w{space,
+              x,
+              check_fit,
+              input.getMean(),
+              makeLayout(space, sys_.nq),
+              {},
+              {},
+              Eigen::VectorXd::Zero(sys_.size())};
+  for (int k = 0; k < sys_.nu; ++k)
+    w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
+  SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
+  const double s = input.calcZeroMeanPrimitive(t);
+  JetField out = makeZeroJetField(space);
+  for (const FlowEvaluation& f : flow.calcFlow(s, start_branch, false))
+    accumulate(out, f.weight, calcFlowJet(w, f, s));
+  return out;
+}
+
+ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
+    const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree, bool check_fit,
+    bool with_magnus) {
+  if (x.size() != sys_.size())
+    throw std::invalid_argument("ExactHigherOrderAveraging: state of a wrong size");
+  const JetSpace space(sys_.size(), degree);
+  Workspace w{space,
+              x,
+              check_fit,
+              input.getMean(),
+              makeLayout(space, sys_.nq),
+              {},
+              {},
+              Eigen::VectorXd::Zero(sys_.size())};
+  for (int k = 0; k < sys_.nu; ++k)
+    w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
+  SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
+  const auto range = calcPrimitiveRange(input, options_.flow.samples_per_harmonic);
+  std::vector<double> bps =
+      calcPrimitiveBreakpoints(input, flow.calcCrossingLevels(range.first, range.second),
+                               options_.flow.samples_per_harmonic);
+  const double T = input.getPeriod();
+
+  const GaussLegendreRule gl = makeGaussLegendreRule(options_.nodes);
+  const InterpolatoryRule fine = makeInterpolatoryRule(gl.nodes);
+  Eigen::VectorXd coarse_nodes(options_.nodes / 2);
+  for (int i = 0; i < options_.nodes / 2; ++i) coarse_nodes[i] = gl.nodes[2 * i];
+  const InterpolatoryRule coarse = makeInterpolatoryRule(coarse_nodes);
+  const int terms = 4;
+  const Eigen::VectorXd& scale = sys_.scale;
+  const int n = sys_.size();
+
+  Averages out;
+  out.fine.assign(terms, makeZeroJetField(space));
+  out.coarse.assign(terms, makeZeroJetField(space));
+  const auto& starts = flow.getStartBranches();
+  const double start_weight = 1.0 / static_cast<double>(starts.size());
+  for (const auto& start : starts) {
+    // Integrals of this start branch: [rule][term].
+    std::vector<std::vector<JetField>> I(2, std::vector<JetField>(terms, makeZeroJetField(space)));
+    JetField G0 = makeZeroJetField(space), G0c = makeZeroJetField(space);
+    double magnus = 0;
+    for (size_t p = 0; p + 1 < bps.size(); ++p) {
+      for (int part = 0; part < options_.subdivisions; ++part) {
+        const double a = bps[p] + (bps[p + 1] - bps[p]) * part / options_.subdivisions;
+        const double b = bps[p] + (bps[p + 1] - bps[p]) * (part + 1) / options_.subdivisions;
+        const double h = 0.5 * (b - a);
+        if (!(h > 0)) continue;
+        std::vector<JetField> F;
+        for (int i = 0; i < options_.nodes; ++i) {
+          const double t = a + h * (1 + gl.nodes[i]);
+          const double s = input.calcZeroMeanPrimitive(t);
+          JetField f = makeZeroJetField(space);
+          for (const FlowEvaluation& fe : flow.calcFlow(s, start, false))
+            accumulate(f, fe.weight, calcFlowJet(w, fe, s));
+          F.push_back(std::move(f));
+        }
+        for (int r = 0; r < 2; ++r) {
+          const InterpolatoryRule& rule = r == 0 ? fine : coarse;
+          const int stride = r == 0 ? 1 : 2;
+          const int count = static_cast<int>(rule.nodes.size());
+          JetField& Gstart = r == 0 ? G0 : G0c;
+          for (int i = 0; i < count; ++i) {
+            const JetField& Fi = F[stride * i];
+            JetField G = Gstart;
+            for (int m = 0; m < count; ++m)
+              accumulate(G, h * rule.integration(i, m), F[stride * m]);
+            const double wi = h * rule.weights[i];
+            accumulate(I[r][0], wi, Fi);
+            if (order >= 2) {
+              const JetField GF = calcJetBracket(G, Fi);
+              accumulate(I[r][1], wi, GF);
+              if (order >= 3) accumulate(I[r][3], wi, calcJetBracket(G, GF));
+            }
+            if (r == 0 && with_magnus) {
+              const Eigen::MatrixXd A = getJetJacobian(Fi);
+              const Eigen::MatrixXd As = scale.cwiseInverse().asDiagonal() * A * scale.asDiagonal();
+              magnus += wi * As.jacobiSvd().singularValues()[0];
+            }
+          }
+          for (int m = 0; m < count; ++m) accumulate(Gstart, h * rule.weights[m], F[stride * m]);
+        }
+      }
+    }
+    out.magnus = std::max(out.magnus, magnus);
+    for (int r = 0; r < 2; ++r) {
+      std::vector<JetField> lam(terms, makeZeroJetField(space));
+      lam[0] = addScaled(makeZeroJetField(space), 1.0 / T, I[r][0]);
+      if (order >= 2) lam[1] = addScaled(makeZeroJetField(space), 1.0 / (2 * T), I[r][1]);
+      if (order >= 3) {
+        lam[2] = addScaled(makeZeroJetField(space), -T / 2, calcJetBracket(lam[0], lam[1]));
+        lam[3] = addScaled(makeZeroJetField(space), 1.0 / (3 * T), I[r][3]);
+      }
+      std::vector<JetField>& dst = r == 0 ? out.fine : out.coarse;
+      for (int k = 0; k < terms; ++k) accumulate(dst[k], start_weight, lam[k]);
+    }
+  }
+  out.crossing_gradient = w.crossing_gradient;
+  return out;
+}
+
+Eigen::VectorXd ExactHigherOrderAveraging::calcStackedValue(const Eigen::VectorXd& x,
+                                                            const PeriodicInput& input, int order,
+                                                            bool check_fit,
+                                                            Eigen::VectorXd* quadrature_error) {
+  const int n = sys_.size();
+  const Averages a = calcAverages(x, input, order, order, check_fit, false);
+  Eigen::VectorXd v(4 * n), e(4 * n);
+  for (int k = 0; k < 4; ++k) {
+    v.segment(k * n, n) = getJetValue(a.fine[k]);
+    e.segment(k * n, n) = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
+  }
+  if (quadrature_error) *quadrature_error = e;
+  return v;
+}
+
+FieldValue ExactHigherOrderAveraging::calcValue(const Eigen::VectorXd& x,
+                                                const PeriodicInput& input, int order,
+                                                bool with_error) {
+  if (order < 1 || order > 3) throw std::invalid_argument("averaging order must be 1, 2 or 3");
+  const int n = sys_.size();
+  auto total = [n](const Eigen::VectorXd& stacked) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+    for (int k = 0; k < 4; ++k) v += stacked.segment(k * n, n);
+    return v;
+  };
+  Eigen::VectorXd qe;
+  const Eigen::VectorXd main = calcStackedValue(x, input, order, false, &qe);
+  FieldValue out;
+  out.value = total(main);
+  out.error = total(qe);
+  if (with_error) {
+    const Eigen::VectorXd check = calcStackedValue(x, input, order, true, nullptr);
+    out.error += options_.safety_factor * (total(check) - out.value).cwiseAbs();
+  }
+  return out;
+}
+
+HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
+                                                       const PeriodicInput& input, int order) {
+  if (order < 1 || order > 3) throw std::invalid_argument("averaging order must be 1, 2 or 3");
+  const int n = sys_.size();
+  const int terms = 4;
+  static const char* kNames[terms] = {"Lambda_1 = (1/T) int F (exact pullback)",
+                                      "Lambda_2 = 1/(2T) int [G, F]",
+                                      "Lambda_3 commutator -(T/2) [Lambda_1, Lambda_2]",
+                                      "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
+  static const int kOrder[terms] = {1, 2, 3, 3};
+
+  // Jets at x (degree order + 1: Jacobians of every term), main and check fit.
+  std::vector<Eigen::VectorXd> value[2];
+  std::vector<Eigen::MatrixXd> jac[2];
+  std::vector<Eigen::VectorXd> value_quadrature(terms);
+  std::vector<Eigen::MatrixXd> jac_quadrature(terms);
+  Eigen::VectorXd crossing_gradient;
+  HigherOrderAnalysis out;
+  out.order = order;
+  for (int check = 0; check < 2; ++check) {
+    const Averages a = calcAverages(x, input, order, order + 1, check == 1, true);
+    for (int k = 0; k < terms; ++k) {
+      value[check].push_back(getJetValue(a.fine[k]));
+      jac[check].push_back(getJetJacobian(a.fine[k]));
+      if (check == 0) {
+        value_quadrature[k] = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
+        jac_quadrature[k] = (getJetJacobian(a.fine[k]) - getJetJacobian(a.coarse[k])).cwiseAbs();
+      }
+    }
+    if (check == 0) {
+      out.magnus_condition = a.magnus;
+      crossing_gradient = a.crossing_gradient;
+    }
+  }
+  // Columns along which the crossing instants move: the switching velocities (one-sided
+  // differences of the values); any other direction is refused (see the file comment).
+  std::vector<int> columns;
+  for (int k : sys_.switch_u) columns.push_back(sys_.nq + k);
+  for (int j = 0; j < n; ++j) {
+    if (std::find(columns.begin(), columns.end(), j) != columns.end()) continue;
+    if (crossing_gradient[j] * sys_.scale[j] > 1e-12)
+      throw std::invalid_argument(
+          "exact higher-order averaging: the crossing instants move with " + sys_.names[j] +
+          " at this state (a switching velocity is off its surface); use an operating point on "
+          "the switching surfaces (flap rates 0) or the series method");
+  }
+  std::vector<Eigen::MatrixXd> column_error(terms, Eigen::MatrixXd::Zero(n, n));
+  for (int j : columns) {
+    const double h0 = options_.derivative_step * sys_.scale[j];
+    for (int check = 0; check < 2; ++check) {
+      Eigen::VectorXd sides = Eigen::VectorXd::Zero(terms * n), sides_error = sides;
+      for (int direction : {1, -1}) {
+        const Path path = [&](double t) {
+          Eigen::VectorXd y = x;
+          y[j] += t;
+          Eigen::VectorXd qe;
+          const Eigen::VectorXd v = calcStackedValue(y, input, order, check == 1, &qe);
+          return FieldValue{v, qe};
+        };
+        const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
+        sides += 0.5 * d.value;
+        sides_error += 0.5 * d.error;
+      }
+      for (int k = 0; k < terms; ++k) {
+        jac[check][k].col(j) = sides.segment(k * n, n);
+        if (check == 0) {
+          column_error[k].col(j) = sides_error.segment(k * n, n);
+          jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
+        }
+      }
+    }
+  }
+  const double sf = options_.safety_factor;
+  out.total.value = Eigen::VectorXd::Zero(n);
+  out.total.error = Eigen::VectorXd::Zero(n);
+  out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);
+  out.total_jacobian.error = Eigen::MatrixXd::Zero(n, n);
+  std::vector<VectorEstimate> lambda(order);
+  std::vector<MatrixEstimate> jacobian(order);
+  for (int o = 0; o < order; ++o) {
+    lambda[o].value = Eigen::VectorXd::Zero(n);
+    lambda[o].error = Eigen::VectorXd::Zero(n);
+    jacobian[o].value = Eigen::MatrixXd::Zero(n, n);
+    jacobian[o].error = Eigen::MatrixXd::Zero(n, n);
+  }
+  double relative_quadrature = 0;
+  for (int k = 0; k < terms; ++k) {
+    const int o = kOrder[k];
+    if (o > order) continue;
+    const Eigen::VectorXd ve = sf * (value[1][k] - value[0][k]).cwiseAbs() + value_quadrature[k];
+    const Eigen::MatrixXd je =
+        sf * (jac[1][k] - jac[0][k]).cwiseAbs() + jac_quadrature[k] + column_error[k];
+    lambda[o - 1].value += value[0][k];
+    lambda[o - 1].error += ve;
+    jacobian[o - 1].value += jac[0][k];
+    jacobian[o - 1].error += je;
+    out.terms.push_back({kNames[k], o, value[0][k], jac[0][k]});
+    const double scale = value[0][k].cwiseAbs().maxCoeff();
+    if (scale > 0)
+      relative_quadrature = std::max(relative_quadrature, value_quadrature[k].maxCoeff() / scale);
+  }
+  for (int o = 0; o < order; ++o) {
+    out.total.value += lambda[o].value;
+    out.total.error += lambda[o].error;
+    out.total_jacobian.value += jacobian[o].value;
+    out.total_jacobian.error += jacobian[o].error;
+  }
+  out.lambda = lambda;
+  out.jacobian = jacobian;
+  out.coefficient_error = relative_quadrature;
+  for (const auto& [sigma, m] : models_) out.branches.push_back(sigma);
+  return out;
+}
+
+}  // namespace flapbody::averaging
