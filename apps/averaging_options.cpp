@@ -1,5 +1,7 @@
 #include "apps/averaging_options.h"
 
+#include <cmath>
+
 #include "apps/app_common.h"
 
 namespace flapbody::app {
@@ -96,6 +98,19 @@ nlohmann::json modesJson(const averaging::StabilityResult& r) {
   return j;
 }
 
+void symmetricJson(nlohmann::json& j, const averaging::SymmetricDecomposition& d) {
+  j["symmetric_names"] =
+      std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
+  j["A_symmetric"] = toJson(d.symmetric_block.value);
+  j["A_symmetric_error"] = toJson(d.symmetric_block.error);
+  j["eigenvalues_symmetric"] = toJson(d.symmetric_stability.eigenvalues);
+  j["eigenvalue_errors_symmetric"] = toJson(d.symmetric_stability.eigenvalue_errors);
+  j["A_antisymmetric"] = toJson(d.antisymmetric_block.value);
+  j["eigenvalues_antisymmetric"] = toJson(d.antisymmetric_stability.eigenvalues);
+  j["antisymmetric_modes"] = modesJson(d.antisymmetric_stability);
+  j["symmetric_coupling_relative"] = d.coupling_relative;
+}
+
 nlohmann::json stabilityJson(const averaging::AveragedStability& a, const std::string& model_path,
                              int order) {
   const auto& st = a.stability;
@@ -121,21 +136,91 @@ nlohmann::json stabilityJson(const averaging::AveragedStability& a, const std::s
     j["A_single_bracket"] = toJson(a.terms.jacobians[1].value);
   }
   if (a.has_symmetric) {
-    const auto& d = a.symmetric;
-    j["symmetric_names"] =
-        std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
-    j["A_symmetric"] = toJson(d.symmetric_block.value);
-    j["A_symmetric_error"] = toJson(d.symmetric_block.error);
-    j["eigenvalues_symmetric"] = toJson(d.symmetric_stability.eigenvalues);
-    j["eigenvalue_errors_symmetric"] = toJson(d.symmetric_stability.eigenvalue_errors);
-    j["A_antisymmetric"] = toJson(d.antisymmetric_block.value);
-    j["eigenvalues_antisymmetric"] = toJson(d.antisymmetric_stability.eigenvalues);
-    j["antisymmetric_modes"] = modesJson(d.antisymmetric_stability);
-    j["symmetric_coupling_relative"] = d.coupling_relative;
+    symmetricJson(j, a.symmetric);
   } else {
     j["symmetric_note"] = a.symmetric_note;
   }
   j["system_evaluations"] = a.system_evaluations;
+  return j;
+}
+
+nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h,
+                                        const std::string& model_path) {
+  const auto& st = h.stability;
+  const int n = static_cast<int>(h.trim.state_names.size());
+  nlohmann::json j = trimJson(h.trim);
+  j["model"] = model_path;
+  j["order"] = h.order;
+  j["operating_point_choice"] = averaging::toString(h.operating_point);
+  if (!h.operating_point_positions.empty()) {
+    nlohmann::json p;
+    for (const auto& [name, value] : h.operating_point_positions) p[name] = value;
+    j["operating_point_positions"] = p;
+  }
+  j["trimmed"] = h.trimmed;
+  j["U_trim_first_order"] = h.first_order_trim.U;
+  j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
+  if (!h.balance_row.empty()) j["balance_row"] = h.balance_row;
+  j["A"] = toJson(st.jacobian.value);
+  j["A_error"] = toJson(st.jacobian.error);
+  j["eigenvalues"] = toJson(st.eigenvalues);
+  j["eigenvalue_errors"] = toJson(st.eigenvalue_errors);
+  j["modes"] = modesJson(st);
+  j["verdict"] = averaging::toString(st.verdict);
+  j["verdict_resolved"] = st.verdict_resolved;
+  nlohmann::json by_order = nlohmann::json::array();
+  for (int k = 0; k < h.order; ++k) {
+    nlohmann::json e;
+    e["order"] = k + 1;
+    e["A"] = toJson(h.A_by_order[k].value);
+    e["A_error"] = toJson(h.A_by_order[k].error);
+    e["D_Lambda"] = toJson(h.analysis.jacobian[k].value);
+    e["Lambda"] = toJson(h.analysis.lambda[k].value);
+    e["Lambda_error"] = toJson(h.analysis.lambda[k].error);
+    e["eigenvalues"] = toJson(h.stability_by_order[k].eigenvalues);
+    e["verdict"] = averaging::toString(h.stability_by_order[k].verdict);
+    if (h.has_symmetric) {
+      e["A_symmetric"] = toJson(h.symmetric_by_order[k].symmetric_block.value);
+      e["eigenvalues_symmetric"] = toJson(h.symmetric_by_order[k].symmetric_stability.eigenvalues);
+    }
+    by_order.push_back(e);
+  }
+  j["by_order"] = by_order;
+  // Lambda_terms: every bracket's contribution to A, and per entry the dominant one.
+  nlohmann::json terms = nlohmann::json::array();
+  for (const auto& t : h.analysis.terms)
+    terms.push_back({{"name", t.name},
+                     {"order", t.order},
+                     {"A", toJson(t.jacobian)},
+                     {"Lambda", toJson(t.value)}});
+  j["Lambda_terms"] = terms;
+  nlohmann::json dominant = nlohmann::json::array();
+  for (int r = 0; r < n; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < n; ++c) {
+      size_t best = 0;
+      for (size_t k = 1; k < h.analysis.terms.size(); ++k)
+        if (std::abs(h.analysis.terms[k].jacobian(r, c)) >
+            std::abs(h.analysis.terms[best].jacobian(r, c)))
+          best = k;
+      row.push_back(h.analysis.terms.empty() ? "" : h.analysis.terms[best].name);
+    }
+    dominant.push_back(row);
+  }
+  j["Lambda_terms_dominant"] = dominant;
+  j["magnus_condition"] = h.analysis.magnus_condition;
+  j["magnus_condition_note"] =
+      "int_0^T ||S^-1 D_x F(x*, t) S||_2 dt with S = diag(coordinate scales); the series "
+      "converges when it is below pi";
+  j["coefficient_relative_error"] = h.analysis.coefficient_error;
+  j["fit_quadratic_deviation"] = h.fit_quadratic_deviation;
+  j["fit_residual"] = h.fit_residual;
+  if (h.has_symmetric) {
+    symmetricJson(j, h.symmetric);
+  } else {
+    j["symmetric_note"] = h.symmetric_note;
+  }
+  j["system_evaluations"] = h.system_evaluations;
   return j;
 }
 

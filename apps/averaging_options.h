@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "averaging/adapter/averaged_hover.h"
+#include "averaging/adapter/higher_order_hover.h"
 
 namespace flapbody::app {
 
@@ -47,9 +48,20 @@ nlohmann::json toJson(const Eigen::VectorXcd& v);
 nlohmann::json trimJson(const averaging::AveragedTrim& t);
 /// The modes of a stability result (eigenvalue, error, label, eigenvector, participation).
 nlohmann::json modesJson(const averaging::StabilityResult& r);
+/// The paper's symmetric coordinates of one analysis, written into j: symmetric_names,
+/// A_symmetric (+ _error), eigenvalues_symmetric (+ eigenvalue_errors_symmetric),
+/// A_antisymmetric, eigenvalues_antisymmetric, antisymmetric_modes, symmetric_coupling_relative.
+void symmetricJson(nlohmann::json& j, const averaging::SymmetricDecomposition& d);
 /// The JSON of `flapbody stability --json` at order 1 for one analysis (used by the command,
 /// the report and anything that must print the same keys and numbers).
 nlohmann::json stabilityJson(const averaging::AveragedStability& a, const std::string& model_path,
                              int order = 1);
+/// The JSON of `flapbody stability --order 2|3 --method series --json` (A_2nd = D(Lambda_1 +
+/// Lambda_2), paper eq. 23, and A_3rd): the order-k trim, A, modes, by_order (A, D Lambda_k,
+/// Lambda_k and eigenvalues of every cumulative order), Lambda_terms (every bracket's share of
+/// A) with the dominant term per entry, the Magnus condition, the symmetric coordinates and the
+/// operating point. One writer for the command and the report's higher-order section.
+nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h,
+                                        const std::string& model_path);
 
 }  // namespace flapbody::app

@@ -33,18 +33,6 @@ void printMatrix(std::ostream& out, const Eigen::MatrixXd& a, const std::vector<
   }
 }
 
-void symmetricJson(nlohmann::json& j, const averaging::SymmetricDecomposition& d) {
-  j["symmetric_names"] =
-      std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
-  j["A_symmetric"] = toJson(d.symmetric_block.value);
-  j["A_symmetric_error"] = toJson(d.symmetric_block.error);
-  j["eigenvalues_symmetric"] = toJson(d.symmetric_stability.eigenvalues);
-  j["A_antisymmetric"] = toJson(d.antisymmetric_block.value);
-  j["eigenvalues_antisymmetric"] = toJson(d.antisymmetric_stability.eigenvalues);
-  j["antisymmetric_modes"] = modesJson(d.antisymmetric_stability);
-  j["symmetric_coupling_relative"] = d.coupling_relative;
-}
-
 void printEigenvalues(std::ostream& out, const averaging::StabilityResult& st) {
   for (const auto& m : st.modes)
     out << "  " << std::setw(12) << m.eigenvalue.real() << (m.eigenvalue.imag() < 0 ? " - " : " + ")
@@ -63,81 +51,8 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   const averaging::HigherOrderStability h =
       withAtContext(o, [&] { return averaging::calcHigherOrderStability(model, hs); });
   const auto& st = h.stability;
-  const int n = static_cast<int>(h.trim.state_names.size());
 
-  nlohmann::json j = trimJson(h.trim);
-  j["model"] = o.model;
-  j["order"] = h.order;
-  j["operating_point_choice"] = averaging::toString(op);
-  if (!h.operating_point_positions.empty()) {
-    nlohmann::json p;
-    for (const auto& [name, value] : h.operating_point_positions) p[name] = value;
-    j["operating_point_positions"] = p;
-  }
-  j["trimmed"] = h.trimmed;
-  j["U_trim_first_order"] = h.first_order_trim.U;
-  j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
-  if (!h.balance_row.empty()) j["balance_row"] = h.balance_row;
-  j["A"] = toJson(st.jacobian.value);
-  j["A_error"] = toJson(st.jacobian.error);
-  j["eigenvalues"] = toJson(st.eigenvalues);
-  j["eigenvalue_errors"] = toJson(st.eigenvalue_errors);
-  j["modes"] = modesJson(st);
-  j["verdict"] = averaging::toString(st.verdict);
-  j["verdict_resolved"] = st.verdict_resolved;
-  nlohmann::json by_order = nlohmann::json::array();
-  for (int k = 0; k < h.order; ++k) {
-    nlohmann::json e;
-    e["order"] = k + 1;
-    e["A"] = toJson(h.A_by_order[k].value);
-    e["A_error"] = toJson(h.A_by_order[k].error);
-    e["D_Lambda"] = toJson(h.analysis.jacobian[k].value);
-    e["Lambda"] = toJson(h.analysis.lambda[k].value);
-    e["Lambda_error"] = toJson(h.analysis.lambda[k].error);
-    e["eigenvalues"] = toJson(h.stability_by_order[k].eigenvalues);
-    e["verdict"] = averaging::toString(h.stability_by_order[k].verdict);
-    if (h.has_symmetric) {
-      e["A_symmetric"] = toJson(h.symmetric_by_order[k].symmetric_block.value);
-      e["eigenvalues_symmetric"] = toJson(h.symmetric_by_order[k].symmetric_stability.eigenvalues);
-    }
-    by_order.push_back(e);
-  }
-  j["by_order"] = by_order;
-  // Lambda_terms: every bracket's contribution to A, and per entry the dominant one.
-  nlohmann::json terms = nlohmann::json::array();
-  for (const auto& t : h.analysis.terms)
-    terms.push_back({{"name", t.name},
-                     {"order", t.order},
-                     {"A", toJson(t.jacobian)},
-                     {"Lambda", toJson(t.value)}});
-  j["Lambda_terms"] = terms;
-  nlohmann::json dominant = nlohmann::json::array();
-  for (int r = 0; r < n; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < n; ++c) {
-      size_t best = 0;
-      for (size_t k = 1; k < h.analysis.terms.size(); ++k)
-        if (std::abs(h.analysis.terms[k].jacobian(r, c)) >
-            std::abs(h.analysis.terms[best].jacobian(r, c)))
-          best = k;
-      row.push_back(h.analysis.terms.empty() ? "" : h.analysis.terms[best].name);
-    }
-    dominant.push_back(row);
-  }
-  j["Lambda_terms_dominant"] = dominant;
-  j["magnus_condition"] = h.analysis.magnus_condition;
-  j["magnus_condition_note"] =
-      "int_0^T ||S^-1 D_x F(x*, t) S||_2 dt with S = diag(coordinate scales); the series "
-      "converges when it is below pi";
-  j["coefficient_relative_error"] = h.analysis.coefficient_error;
-  j["fit_quadratic_deviation"] = h.fit_quadratic_deviation;
-  j["fit_residual"] = h.fit_residual;
-  if (h.has_symmetric) {
-    symmetricJson(j, h.symmetric);
-  } else {
-    j["symmetric_note"] = h.symmetric_note;
-  }
-  j["system_evaluations"] = h.system_evaluations;
+  const nlohmann::json j = higherOrderStabilityJson(h, o.model);
   if (o.json) {
     printJson(j);
     return;

@@ -2,10 +2,10 @@
 // Report section "second- and third-order averaging" (issue 4; averaging/adapter/
 // higher_order_hover.h): the series method (one-sided branches) at the paper's operating
 // point, orders 2 and 3, as `flapbody stability --order K --method series --json` gives them
-// (the same library call and settings; the keys of apps/cmd_stability.cpp's higher-order JSON
-// that the report uses): the order-K trim (U from the balance row, beside the first-order U),
-// A and eigenvalues of every cumulative order, the symmetric blocks and the Magnus condition
-// int_0^T ||S^-1 D_x F S|| dt (the series converges when it is below pi).
+// (the same library call and settings, and the same writer, higherOrderStabilityJson in
+// apps/averaging_options.h: the same keys and numbers): the order-K trim (U from the balance row,
+// beside the first-order U), A and eigenvalues of every cumulative order, the symmetric blocks and
+// the Magnus condition int_0^T ||S^-1 D_x F S|| dt (the series converges when it is below pi).
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>

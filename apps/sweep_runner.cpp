@@ -18,8 +18,11 @@ namespace flapbody::app {
 namespace {
 
 /// Trim, A and its eigen-analysis of one point (the keys of `flapbody stability --json` that a
-/// sweep plots; the full matrix A, not the per-term split).
-nlohmann::json stabilityJson(const averaging::AveragedStability& a) {
+/// sweep plots; the full matrix A, not the per-term split). Not the shared stabilityJson of
+/// apps/averaging_options.h on purpose: a journal line carries A_error_max and mode_labels
+/// instead of the full A_error, modes (eigenvectors, participation), Lambda_terms and the
+/// antisymmetric block, so the journal stays small and its lines keep their format.
+nlohmann::json sweepPointJson(const averaging::AveragedStability& a) {
   nlohmann::json j = trimJson(a.trim);
   const auto& st = a.stability;
   j["trimmed"] = a.trimmed;
@@ -82,7 +85,7 @@ std::string evaluateSweepPoint(const SweepPlan& plan, int index) {
     const SweepPoint pt = makeSweepPoint(plan.model, *plan.parameter, value, plan.settings);
     const FlapModel model = FlapModel::build(pt.description);
     const averaging::AveragedStability a = averaging::calcAveragedStability(model, pt.settings);
-    nlohmann::json result = stabilityJson(a);
+    nlohmann::json result = sweepPointJson(a);
     if (plan.floquet) result["floquet"] = calcSweepFloquet(model, a.trim.U);
     line["status"] = "ok";
     for (const auto& item : result.items()) line[item.key()] = nlohmann::ordered_json(item.value());
