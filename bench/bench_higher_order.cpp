@@ -5,7 +5,8 @@
 // jets with the coefficient variation, eigen-analysis per order, symmetric coordinates. The
 // counter "evaluations" counts SwitchedMechanicalSystem::evaluate calls (one Simbody
 // realize(Acceleration) each). Also the jets alone (fits excluded) and the smoothed
-// construction at a given U (the smoothed series does not trim).
+// construction at a given U (the smoothed series does not trim), and the exact pullback of the
+// branch fields at orders 2 and 3.
 #include <benchmark/benchmark.h>
 
 #include "averaging/adapter/higher_order_hover.h"
@@ -18,10 +19,11 @@ namespace {
 namespace fa = flapbody::averaging;
 const std::string kModel = std::string(FLAPBODY_SOURCE_DIR) + "/urdf/hawkmoth.urdf";
 
-void analyze(benchmark::State& st, int order, fa::OperatingPointChoice op, bool smoothed) {
+void analyze(benchmark::State& st, int order, fa::OperatingPointChoice op, bool smoothed,
+             fa::AveragingMethod method = fa::AveragingMethod::Series) {
   const flapbody::FlapModel model = flapbody::FlapModel::build(flapbody::readModelFile(kModel));
   fa::HigherOrderSettings s;
-  s.averaging.method = fa::AveragingMethod::Series;
+  s.averaging.method = method;
   s.order = order;
   s.operating_point = op;
   if (smoothed) {
@@ -50,6 +52,15 @@ void BM_HawkmothSecondOrder_SeriesSmoothed(benchmark::State& st) {
   analyze(st, 2, fa::OperatingPointChoice::Paper, true);
 }
 
+// The exact pullback of the branch fields on jets (exact_higher_order.h): its first-order trim
+// is the physical-speed exact pullback of averaged_hover.h.
+void BM_HawkmothSecondOrder_Exact(benchmark::State& st) {
+  analyze(st, 2, fa::OperatingPointChoice::Paper, false, fa::AveragingMethod::Exact);
+}
+void BM_HawkmothThirdOrder_Exact(benchmark::State& st) {
+  analyze(st, 3, fa::OperatingPointChoice::Paper, false, fa::AveragingMethod::Exact);
+}
+
 // The jets' algebra alone at the trim (branch fits done once outside the loop).
 void BM_HawkmothJetAnalysisOnly(benchmark::State& st) {
   const flapbody::FlapModel model = flapbody::FlapModel::build(flapbody::readModelFile(kModel));
@@ -74,6 +85,8 @@ BENCHMARK(BM_HawkmothSecondOrder_SeriesOneSided)
 BENCHMARK(BM_HawkmothThirdOrder_SeriesOneSided)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
+BENCHMARK(BM_HawkmothSecondOrder_Exact)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_HawkmothThirdOrder_Exact)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_HawkmothSecondOrder_SeriesOneSided_Symmetric)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();

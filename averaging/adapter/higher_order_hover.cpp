@@ -1,6 +1,7 @@
 #include "averaging/adapter/higher_order_hover.h"
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -91,11 +92,6 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   if (settings.order < 1 || settings.order > 3)
     throw std::invalid_argument("--order must be 1, 2 or 3 (got " + std::to_string(settings.order) +
                                 ")");
-  if (settings.averaging.method != AveragingMethod::Series)
-    throw std::invalid_argument(
-        "--order " + std::to_string(settings.order) +
-        " with --method exact: higher-order terms of the exact pullback are not available in "
-        "this version; use --method series (one-sided or smoothed)");
   HigherOrderStability out;
   out.order = settings.order;
   out.operating_point = settings.operating_point;
@@ -113,11 +109,28 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     x_point =
         calcSymmetricState(model, sys, settings.averaging, first, out.operating_point_positions);
 
-  HigherOrderSeriesOptions ho;
-  ho.construction = fo.construction;
-  ho.smoothing = fo.smoothing;
-  ho.fit = settings.fit;
-  HigherOrderSeriesAveraging avg(sys, x_point, ho);
+  // The averaging of the chosen method: the series (truncated pullback of the construction's
+  // fields) or the exact pullback of the branch fields (exact_higher_order.h), both on the same
+  // branch-field fits.
+  const bool exact = settings.averaging.method == AveragingMethod::Exact;
+  std::unique_ptr<HigherOrderSeriesAveraging> series;
+  std::unique_ptr<ExactHigherOrderAveraging> pullback;
+  if (exact) {
+    ExactHigherOrderOptions eo;
+    eo.fit = settings.fit;
+    pullback = std::make_unique<ExactHigherOrderAveraging>(sys, x_point, eo);
+  } else {
+    HigherOrderSeriesOptions ho;
+    ho.construction = fo.construction;
+    ho.smoothing = fo.smoothing;
+    ho.fit = settings.fit;
+    series = std::make_unique<HigherOrderSeriesAveraging>(sys, x_point, ho);
+  }
+  auto calcValue = [&](const Eigen::VectorXd& x, const PeriodicInput& input, int k,
+                       bool with_error) {
+    return exact ? pullback->calcValue(x, input, k, with_error)
+                 : series->calcValue(x, input, k, with_error);
+  };
   const int order = settings.order;
 
   out.trim = first;
@@ -134,8 +147,8 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     // Lambda_1 + .. + Lambda_k is reported beside it (trim.trim.residual).
     const Eigen::VectorXd& x1 = x_point;
     const Eigen::VectorXd rs = sys.scale * scales.rate;
-    auto row_value = [&](double U) {
-      return avg.calcValue(x1, makeInput(model, U), order, false).value;
+    auto row_value = [&](double U, int k) {
+      return calcValue(x1, makeInput(model, U), k, false).value;
     };
     // The balance row: the velocity row the input must balance, i.e. the largest (scaled) drift
     // at tau = 0 (the weight: heave acceleration -g for a hover).
@@ -144,25 +157,40 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     for (int i = sys.nq; i < sys.size(); ++i)
       if (std::abs(z[i]) / rs[i] > std::abs(z[row]) / rs[row]) row = i;
     out.balance_row = sys.names[row];
-    double U = first.U;
     constexpr int kMaxNewton = 30;
     const double tolerance = 1e-12 * rs[row];
-    bool converged = false;
+    // U from the balance row of Lambda_1 + .. + Lambda_k (Newton, central-difference slope).
+    auto balance = [&](int k, int& iterations) {
+      double U = first.U;
+      bool converged = false;
+      iterations = 0;
+      Eigen::VectorXd value = row_value(U, k);
+      for (; iterations < kMaxNewton && !converged; ++iterations) {
+        const double h = 1e-5 * U;
+        const double slope = (row_value(U + h, k)[row] - row_value(U - h, k)[row]) / (2 * h);
+        if (!(std::abs(slope) > 0)) break;
+        U -= value[row] / slope;
+        value = row_value(U, k);
+        converged = std::abs(value[row]) <= tolerance;
+      }
+      if (!converged || !(U > 0))
+        throw std::runtime_error("order-" + std::to_string(k) +
+                                 " balance: U did not converge from the " + out.balance_row +
+                                 " row (last U = " + formatNumber(U) + ", residual " +
+                                 formatNumber(value[row]) + ")");
+      return U;
+    };
     int iterations = 0;
-    Eigen::VectorXd value = row_value(U);
-    for (; iterations < kMaxNewton && !converged; ++iterations) {
-      const double h = 1e-5 * U;
-      const double slope = (row_value(U + h)[row] - row_value(U - h)[row]) / (2 * h);
-      if (!(std::abs(slope) > 0)) break;
-      U -= value[row] / slope;
-      value = row_value(U);
-      converged = std::abs(value[row]) <= tolerance;
+    const double U = balance(order, iterations);
+    if (exact && order >= 2) {
+      // The same balance with Lambda_1 of the same (branch) fields: isolates what Lambda_2..k
+      // change from what the speed model changes (the first-order trim uses the physical one).
+      int first_iterations = 0;
+      out.first_order_balance_U = balance(1, first_iterations);
+    } else {
+      out.first_order_balance_U = first.U;
     }
-    if (!converged || !(U > 0))
-      throw std::runtime_error("second-order balance: U did not converge from the " +
-                               out.balance_row + " row (last U = " + formatNumber(U) +
-                               ", residual " + formatNumber(value[row]) + ")");
-    const FieldValue full = avg.calcValue(x1, makeInput(model, U), order, true);
+    const FieldValue full = calcValue(x1, makeInput(model, U), order, true);
     out.trim.U = U;
     out.trim.trim.parameters = Eigen::VectorXd::Constant(1, U);
     out.trim.trim.residual = full.value;
@@ -177,9 +205,11 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     out.trim.U_total = out.trim.U * static_cast<double>(model.getActuated().size());
     out.trim.relative_difference = out.trim.U_eq19 > 0 ? out.trim.U / out.trim.U_eq19 - 1 : 0;
     out.trim_relative_to_first_order = out.trim.U / first.U - 1;
+    out.trim_relative_to_first_order_balance = out.trim.U / out.first_order_balance_U - 1;
   }
   const Eigen::VectorXd& x = out.trim.state;
-  out.analysis = avg.analyze(x, makeInput(model, out.trim.U), order);
+  out.analysis = exact ? pullback->analyze(x, makeInput(model, out.trim.U), order)
+                       : series->analyze(x, makeInput(model, out.trim.U), order);
 
   StabilityOptions so;
   so.coordinate_names = sys.names;
@@ -209,9 +239,12 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   }
   out.stability = out.stability_by_order.back();
   if (symmetric_model) out.symmetric = out.symmetric_by_order.back();
-  out.fit_quadratic_deviation = avg.getQuadraticDeviation();
-  out.fit_residual = avg.getFitResidual();
-  out.system_evaluations = first.system_evaluations + avg.getSystemEvaluations();
+  out.method = settings.averaging.method;
+  out.fit_quadratic_deviation =
+      exact ? pullback->getQuadraticDeviation() : series->getQuadraticDeviation();
+  out.fit_residual = exact ? pullback->getFitResidual() : series->getFitResidual();
+  out.system_evaluations = first.system_evaluations + (exact ? pullback->getSystemEvaluations()
+                                                             : series->getSystemEvaluations());
   return out;
 }
 

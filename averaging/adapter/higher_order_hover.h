@@ -25,13 +25,16 @@
 // with the given positions balances: solving for all velocities too drifts away to a flap rate
 // of about 1 rad/s and U / 5 for the hawkmoth, no hover). The paper reports that the
 // second-order trim equals the first (eq. 19): trim_relative_to_first_order says how closely.
-// Only the series method is available at orders 2 and 3 (one-sided or smoothed: the branch
-// fields are exactly quadratic in u, which the jets need); --method exact is an error naming
-// what is missing.
+// Methods at orders 2 and 3: series (one-sided or smoothed; higher_order_series.h) and exact
+// (the exact pullback of the branch fields on jets; exact_higher_order.h). Both use the branch
+// fields, exactly quadratic in u, which the jets need; the first-order trim of the exact method
+// uses the physical speed model (the model as simulated), so its order-k balance is also
+// reported against the order-1 balance of the branch fields (first_order_balance_U).
 #include <string>
 #include <vector>
 
 #include "averaging/adapter/averaged_hover.h"
+#include "averaging/core/exact_higher_order.h"
 #include "averaging/core/higher_order_series.h"
 
 namespace flapbody::averaging {
@@ -56,8 +59,14 @@ struct HigherOrderStability {
   AveragedTrim first_order_trim;  ///< the first-order trim at the same positions
   AveragedTrim trim;              ///< the order-k trim (or the given U): state, U, residual
   bool trimmed = true;
+  AveragingMethod method = AveragingMethod::Series;
   /// U_k / U_1 - 1 (0 when not trimmed).
   double trim_relative_to_first_order = 0;
+  /// U of the same balance row with Lambda_1 alone of this method's fields (equal to
+  /// first_order_trim.U for the series; the branch-field exact pullback for the exact method),
+  /// and U_k relative to it: what Lambda_2..k alone change.
+  double first_order_balance_U = 0;
+  double trim_relative_to_first_order_balance = 0;
   /// The state row U was solved from at order >= 2 (empty at order 1).
   std::string balance_row;
   HigherOrderAnalysis analysis;  ///< Lambda_k, D Lambda_k, terms, Magnus condition
@@ -82,8 +91,8 @@ std::vector<std::string> findSymmetricOperatingPoint(
     const FlapModel& model, const AveragingSettings& settings, double& U,
     std::vector<std::pair<std::string, double>>* positions = nullptr);
 
-/// Throws std::invalid_argument for bad settings (order outside 1-3, --method exact at order
-/// >= 2, ...), TrimError when a trim does not converge.
+/// Throws std::invalid_argument for bad settings (order outside 1-3, --smoothing with --method
+/// exact, ...), TrimError when a trim does not converge.
 HigherOrderStability calcHigherOrderStability(const FlapModel& model,
                                               const HigherOrderSettings& settings);
 

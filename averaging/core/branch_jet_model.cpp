@@ -287,4 +287,53 @@ JetField BranchJetModel::makeJet(const JetSpace& space, const Eigen::VectorXd& x
   return out;
 }
 
+BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& space,
+                                                                bool check_fit) const {
+  const int n = nq_ + nu_;
+  if (space.getVariableCount() != n)
+    throw std::invalid_argument("BranchJetModel: jet space of a wrong dimension");
+  const int D = space.getDegree();
+  const int pairs = nu_ * (nu_ + 1) / 2;
+  const int p = 1 + nu_ + pairs;
+  QuadraticJets out;
+  out.c.assign(n, Jet(space));
+  out.l.assign(n, std::vector<Jet>(nu_, Jet(space)));
+  out.h.assign(n, std::vector<Jet>(pairs, Jet(space)));
+  out.l_nonzero.assign(n, std::vector<char>(nu_, 0));
+  out.h_nonzero.assign(n, std::vector<char>(pairs, 0));
+  out.b.assign(nu_, Jet(space));
+  const Eigen::MatrixXd& drift = check_fit ? drift_check_ : drift_fit_;
+  const Eigen::MatrixXd& control = check_fit ? control_check_ : control_fit_;
+  std::vector<int> e(n, 0);
+  for (int r = 0; r < drift.rows(); ++r) {
+    const std::vector<int>& mq = monomials_[r];
+    int deg = 0;
+    std::fill(e.begin(), e.end(), 0);
+    for (size_t k = 0; k < mq.size(); ++k) {
+      e[relevant_[k]] = mq[k];
+      deg += mq[k];
+    }
+    if (deg > D) continue;
+    const int m = space.findMonomial(e);
+    for (int i = 0; i < n; ++i) {
+      out.c[i].getCoefficients()[m] += drift(r, i * p);
+      for (int j = 0; j < nu_; ++j) {
+        const double v = drift(r, i * p + 1 + j);
+        out.l[i][j].getCoefficients()[m] += v;
+        if (v != 0) out.l_nonzero[i][j] = 1;
+      }
+      int col = i * p + 1 + nu_, pair = 0;
+      for (int j = 0; j < nu_; ++j)
+        for (int k = j; k < nu_; ++k, ++col, ++pair) {
+          // Z carries (1/2) Delta^T H Delta: h_jj / 2 and h_jk for j < k.
+          const double v = (j == k ? 0.5 : 1.0) * drift(r, col);
+          out.h[i][pair].getCoefficients()[m] += v;
+          if (v != 0) out.h_nonzero[i][pair] = 1;
+        }
+    }
+    for (int k = 0; k < nu_; ++k) out.b[k].getCoefficients()[m] += control(r, nq_ + k);
+  }
+  return out;
+}
+
 }  // namespace flapbody::averaging

@@ -58,6 +58,24 @@ class BranchJetModel {
   JetField makeDriftJet(const JetSpace& space, const Eigen::VectorXd& x, bool check_fit) const;
   JetField makeControlJet(const JetSpace& space, const Eigen::VectorXd& x, bool check_fit) const;
 
+  /// The fit as polynomials in the positions, for composing the field with a map (the exact
+  /// pullback's flow, exact_higher_order.h): at q = q* + d_q and u = u* + Delta
+  ///   Z_i = c_i(d_q) + sum_j l_ij(d_q) Delta_j + sum_(j<=k) h_ijk(d_q) Delta_j Delta_k,
+  ///   Y = [0; b(d_q)],
+  /// every coefficient a jet in `space` (n variables) with no velocity exponent; u* = the fit's
+  /// velocities (getVelocityCentre). h is stored per pair j <= k in the order (0,0), (0,1), ..,
+  /// (0,nu-1), (1,1), ..; *_nonzero flag the coefficients that are not identically zero.
+  struct QuadraticJets {
+    std::vector<Jet> c;               ///< n
+    std::vector<std::vector<Jet>> l;  ///< n x nu
+    std::vector<std::vector<Jet>> h;  ///< n x nu (nu + 1) / 2
+    std::vector<std::vector<char>> l_nonzero, h_nonzero;
+    std::vector<Jet> b;  ///< nu
+  };
+  QuadraticJets makeQuadraticJets(const JetSpace& space, bool check_fit) const;
+  /// u* (dimension nu): the velocities of the fit's centre.
+  Eigen::VectorXd getVelocityCentre() const { return x_star_.tail(nu_); }
+
   const std::vector<int>& getBranch() const { return sigma_; }
   /// Positions (indices into q) the fields depend on.
   const std::vector<int>& getRelevantPositions() const { return relevant_; }

@@ -50,32 +50,6 @@ InterpolatoryRule makeInterpolatoryRule(const Eigen::VectorXd& nodes) {
   return r;
 }
 
-// Where each monomial of a jet space sits in the quadratic-in-u structure of a branch drift:
-// kind 0 (no velocity exponent), 1 (one velocity j), 2 (two velocities j <= k), -1 (more: its
-// coefficient must be zero for a branch field); q_part: the monomial with the velocity exponents
-// removed.
-struct QuadraticLayout {
-  std::vector<int> kind, j, k, q_part;
-};
-
-QuadraticLayout makeLayout(const JetSpace& space, int nq) {
-  QuadraticLayout l;
-  const int count = space.getMonomialCount();
-  const int n = space.getVariableCount();
-  for (int m = 0; m < count; ++m) {
-    std::vector<int> e = space.getExponents(m);
-    std::vector<int> us;
-    for (int v = nq; v < n; ++v)
-      for (int r = 0; r < e[v]; ++r) us.push_back(v - nq);
-    for (int v = nq; v < n; ++v) e[v] = 0;
-    l.q_part.push_back(space.findMonomial(e));
-    l.kind.push_back(us.size() > 2 ? -1 : static_cast<int>(us.size()));
-    l.j.push_back(us.size() >= 1 ? us[0] : -1);
-    l.k.push_back(us.size() >= 2 ? us[1] : -1);
-  }
-  return l;
-}
-
 Jet reciprocal(const Jet& f) {
   const double v = f.getValue();
   if (v == 0) throw std::domain_error("exact pullback jets: b_k = 0 at a crossing (no crossing)");
@@ -111,13 +85,12 @@ bool isZero(const Jet& j) { return j.getCoefficients().isZero(0); }
 
 struct ExactHigherOrderAveraging::Workspace {
   const JetSpace& space;
+  int degree = 0;
   Eigen::VectorXd x;
   bool check = false;
   double bias = 0;
-  QuadraticLayout layout;
-  std::vector<Jet> u;                              // the velocity variables u_k + d_(nq+k)
-  std::map<std::vector<int>, std::vector<Jet>> b;  // per branch: b(q) as jets (nu)
-  // Crossing instants whose gradient is nonzero in some direction (see calcAverages).
+  std::vector<Jet> u;  // the velocity variables u_k + d_(nq+k)
+  // Largest |d s_j / d x_v| of any crossing met (see analyze).
   Eigen::VectorXd crossing_gradient;
 };
 
@@ -144,6 +117,22 @@ const BranchJetModel& ExactHigherOrderAveraging::getModel(const std::vector<int>
   auto it = models_.find(sigma);
   if (it == models_.end())
     it = models_.emplace(sigma, BranchJetModel::fit(sys_, sigma, x_fit_, options_.fit)).first;
+  return it->second;
+}
+
+const JetSpace& ExactHigherOrderAveraging::getJetSpace(int degree) {
+  auto it = spaces_.find(degree);
+  if (it == spaces_.end()) it = spaces_.emplace(degree, JetSpace(sys_.size(), degree)).first;
+  return it->second;
+}
+
+const BranchJetModel::QuadraticJets& ExactHigherOrderAveraging::getQuadraticJets(
+    const std::vector<int>& sigma, int degree, bool check_fit) {
+  const auto key = std::make_tuple(sigma, degree, check_fit);
+  auto it = quadratic_.find(key);
+  if (it == quadratic_.end())
+    it = quadratic_.emplace(key, getModel(sigma).makeQuadraticJets(getJetSpace(degree), check_fit))
+             .first;
   return it->second;
 }
 
@@ -182,20 +171,26 @@ MechanicalPullbackSystem ExactHigherOrderAveraging::makeFittedPullbackSystem() {
   return p;
 }
 
+namespace {
+
+// a += s * f * g, skipping the product where f is a constant jet.
+void addProductFast(Jet& a, double s, const Jet& f, const Jet& g) {
+  const Eigen::VectorXd& c = f.getCoefficients();
+  if (c.tail(c.size() - 1).isZero(0)) {
+    if (c[0] != 0) a.addScaled(s * c[0], g);
+    return;
+  }
+  a.addProduct(s, f, g);
+}
+
+}  // namespace
+
 JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluation& flow,
                                                 double s) {
   const JetSpace& space = w.space;
   const int nq = sys_.nq, nu = sys_.nu, n = sys_.size();
   const int D = space.getDegree();
   ++pullback_evaluations_;
-  auto branchJets = [&](const std::vector<int>& sigma) -> const std::vector<Jet>& {
-    auto it = w.b.find(sigma);
-    if (it == w.b.end()) {
-      const JetField y = getModel(sigma).makeControlJet(space, w.x, w.check);
-      it = w.b.emplace(sigma, std::vector<Jet>(y.begin() + nq, y.end())).first;
-    }
-    return it->second;
-  };
   // Branches of the segments: sigma^0 = start, sigma^(j+1) = sigma^j with switch k_j flipped.
   std::vector<std::vector<int>> sigma{flow.start_branch};
   for (int k : flow.crossing_k) {
@@ -205,7 +200,7 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   }
   const int J = static_cast<int>(flow.crossing_k.size());
   std::vector<const std::vector<Jet>*> B;
-  for (const auto& sg : sigma) B.push_back(&branchJets(sg));
+  for (const auto& sg : sigma) B.push_back(&getQuadraticJets(sg, w.degree, w.check).b);
   std::vector<Jet> sj;
   for (int j = 0; j < J; ++j) {
     const int k = sys_.switch_u[flow.crossing_k[j]];
@@ -219,55 +214,32 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   std::vector<Jet> U;
   for (int k = 0; k < nu; ++k) {
     Jet Uk = w.u[k];
-    Uk.addScaled(s, (*B[J])[k]);
+    Uk.addProduct(1.0, Jet::constant(space, s), (*B[J])[k]);
     for (int i = 0; i < J; ++i) Uk.addProduct(1.0, sj[i], (*B[i])[k] - (*B[i + 1])[k]);
     U.push_back(Uk);
   }
-  // Z_0 of the final branch at phi_s(x), composed with the flow's displacement E = U - U*.
-  Eigen::VectorXd xp = w.x;
-  std::vector<Jet> E;
-  for (int k = 0; k < nu; ++k) {
-    xp[nq + k] = U[k].getValue();
-    Jet e = U[k];
-    e.getCoefficients()[0] = 0;
-    E.push_back(e);
-  }
+  // Z_0 of the final branch at phi_s(x): the fit's quadratic in Delta = U - u*, exactly.
   const BranchJetModel& model = getModel(sigma.back());
-  JetField zp = model.makeDriftJet(space, xp, w.check);
-  if (w.bias != 0) accumulate(zp, w.bias, model.makeControlJet(space, xp, w.check));
-  std::vector<Jet> EE;  // E_j E_k, j <= k
+  const BranchJetModel::QuadraticJets& z = getQuadraticJets(sigma.back(), w.degree, w.check);
+  const Eigen::VectorXd u_star = model.getVelocityCentre();
+  std::vector<Jet> delta;
+  for (int k = 0; k < nu; ++k) {
+    Jet d = U[k];
+    d.getCoefficients()[0] -= u_star[k];
+    delta.push_back(d);
+  }
+  std::vector<Jet> dd;  // Delta_j Delta_k, j <= k
   for (int j = 0; j < nu; ++j)
-    for (int k = j; k < nu; ++k) EE.push_back(E[j] * E[k]);
-  auto pairIndex = [nu](int j, int k) { return j * nu - j * (j - 1) / 2 + (k - j); };
+    for (int k = j; k < nu; ++k) dd.push_back(delta[j] * delta[k]);
   JetField zc;
-  const int count = space.getMonomialCount();
   for (int i = 0; i < n; ++i) {
-    Jet c0(space);
-    std::vector<Jet> L(nu, Jet(space)), H(EE.size(), Jet(space));
-    std::vector<char> hasL(nu, 0), hasH(EE.size(), 0);
-    const Eigen::VectorXd& c = zp[i].getCoefficients();
-    for (int m = 0; m < count; ++m) {
-      if (c[m] == 0) continue;
-      const int kind = w.layout.kind[m];
-      const int q = w.layout.q_part[m];
-      if (kind == 0) {
-        c0.getCoefficients()[q] += c[m];
-      } else if (kind == 1) {
-        L[w.layout.j[m]].getCoefficients()[q] += c[m];
-        hasL[w.layout.j[m]] = 1;
-      } else if (kind == 2) {
-        const int p = pairIndex(w.layout.j[m], w.layout.k[m]);
-        H[p].getCoefficients()[q] += c[m];
-        hasH[p] = 1;
-      } else {
-        throw std::logic_error("exact pullback jets: a branch drift with a cubic velocity term");
-      }
-    }
+    Jet zi = z.c[i];
     for (int j = 0; j < nu; ++j)
-      if (hasL[j]) c0.addProduct(1.0, L[j], E[j]);
-    for (size_t p = 0; p < EE.size(); ++p)
-      if (hasH[p]) c0.addProduct(1.0, H[p], EE[p]);
-    zc.push_back(c0);
+      if (z.l_nonzero[i][j]) addProductFast(zi, 1.0, z.l[i][j], delta[j]);
+    for (size_t p = 0; p < dd.size(); ++p)
+      if (z.h_nonzero[i][p]) addProductFast(zi, 1.0, z.h[i][p], dd[p]);
+    if (w.bias != 0 && i >= nq) zi.addScaled(w.bias, (*B[J])[i - nq]);
+    zc.push_back(zi);
   }
   // F = [Z_q; (dU/du)^-1 (Z_u - dU/dq Z_q)].
   JetField F(zc.begin(), zc.begin() + nq);
@@ -312,18 +284,12 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   return F;
 }
 
-JetField ExactHigherOrderAveraging::calcPullbackJet(const JetSpace& space, const Eigen::VectorXd& x,
+JetField ExactHigherOrderAveraging::calcPullbackJet(int degree, const Eigen::VectorXd& x,
                                                     const PeriodicInput& input, double t,
                                                     const std::vector<int>& start_branch,
                                                     bool check_fit) {
-  Workspace w{space,
-              x,
-              check_fit,
-              input.getMean(),
-              makeLayout(space, sys_.nq),
-              {},
-              {},
-              Eigen::VectorXd::Zero(sys_.size())};
+  const JetSpace& space = getJetSpace(degree);
+  Workspace w{space, degree, x, check_fit, input.getMean(), {}, Eigen::VectorXd::Zero(sys_.size())};
   for (int k = 0; k < sys_.nu; ++k)
     w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
   SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
@@ -339,15 +305,8 @@ ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
     bool with_magnus) {
   if (x.size() != sys_.size())
     throw std::invalid_argument("ExactHigherOrderAveraging: state of a wrong size");
-  const JetSpace space(sys_.size(), degree);
-  Workspace w{space,
-              x,
-              check_fit,
-              input.getMean(),
-              makeLayout(space, sys_.nq),
-              {},
-              {},
-              Eigen::VectorXd::Zero(sys_.size())};
+  const JetSpace& space = getJetSpace(degree);
+  Workspace w{space, degree, x, check_fit, input.getMean(), {}, Eigen::VectorXd::Zero(sys_.size())};
   for (int k = 0; k < sys_.nu; ++k)
     w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
   SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
@@ -519,32 +478,38 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
           "the switching surfaces (flap rates 0) or the series method");
   }
   std::vector<Eigen::MatrixXd> column_error(terms, Eigen::MatrixXd::Zero(n, n));
+  const double sf = options_.safety_factor;
   for (int j : columns) {
     const double h0 = options_.derivative_step * sys_.scale[j];
-    for (int check = 0; check < 2; ++check) {
-      Eigen::VectorXd sides = Eigen::VectorXd::Zero(terms * n), sides_error = sides;
-      for (int direction : {1, -1}) {
-        const Path path = [&](double t) {
-          Eigen::VectorXd y = x;
-          y[j] += t;
-          Eigen::VectorXd qe;
-          const Eigen::VectorXd v = calcStackedValue(y, input, order, check == 1, &qe);
-          return FieldValue{v, qe};
-        };
-        const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
-        sides += 0.5 * d.value;
-        sides_error += 0.5 * d.error;
-      }
-      for (int k = 0; k < terms; ++k) {
-        jac[check][k].col(j) = sides.segment(k * n, n);
-        if (check == 0) {
-          column_error[k].col(j) = sides_error.segment(k * n, n);
-          jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
-        }
-      }
+    auto value_at = [&](double t, bool check_fit, Eigen::VectorXd* qe) {
+      Eigen::VectorXd y = x;
+      y[j] += t;
+      return calcStackedValue(y, input, order, check_fit, qe);
+    };
+    Eigen::VectorXd sides = Eigen::VectorXd::Zero(terms * n), sides_error = sides;
+    Eigen::VectorXd fit_error = Eigen::VectorXd::Zero(terms * n);
+    for (int direction : {1, -1}) {
+      const Path path = [&](double t) {
+        Eigen::VectorXd qe;
+        const Eigen::VectorXd v = value_at(t, false, &qe);
+        return FieldValue{v, qe};
+      };
+      const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
+      sides += 0.5 * d.value;
+      sides_error += 0.5 * d.error;
+      // The fit's share: the one-sided quotient of (check fit - fit) at the two largest steps
+      // (the fit error of the values varies smoothly along the side).
+      const double t0 = direction * h0, t1 = 0.5 * t0;
+      const Eigen::VectorXd d0 = value_at(t0, true, nullptr) - value_at(t0, false, nullptr);
+      const Eigen::VectorXd d1 = value_at(t1, true, nullptr) - value_at(t1, false, nullptr);
+      fit_error += 0.5 * sf * ((d0 - d1) / (t0 - t1)).cwiseAbs();
+    }
+    for (int k = 0; k < terms; ++k) {
+      for (int check = 0; check < 2; ++check) jac[check][k].col(j) = sides.segment(k * n, n);
+      column_error[k].col(j) = sides_error.segment(k * n, n) + fit_error.segment(k * n, n);
+      jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
     }
   }
-  const double sf = options_.safety_factor;
   out.total.value = Eigen::VectorXd::Zero(n);
   out.total.error = Eigen::VectorXd::Zero(n);
   out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);

@@ -55,6 +55,7 @@
 // branches x pieces x nodes pullback jets of degree order + 1, twice (check fit), plus
 // 2 switching velocities x 2 sides x (levels + 1) value evaluations of degree order.
 #include <map>
+#include <tuple>
 #include <vector>
 
 #include "averaging/core/branch_jet_model.h"
@@ -79,7 +80,9 @@ struct ExactHigherOrderOptions {
   double safety_factor = 2.0;
   /// First step of the one-sided differences along a switching velocity, in units of its scale.
   double derivative_step = 0.02;
-  OneSidedDerivativeOptions derivative;
+  /// The one-sided differences (levels + 1 value evaluations per side, main fit; the check fit's
+  /// share from two more per side).
+  OneSidedDerivativeOptions derivative{4};
 };
 
 class ExactHigherOrderAveraging {
@@ -97,12 +100,13 @@ class ExactHigherOrderAveraging {
   /// the Magnus figure at x.
   HigherOrderAnalysis analyze(const Eigen::VectorXd& x, const PeriodicInput& input, int order);
 
-  /// The pullback F(., t) at x as a jet in `space` (n variables), valid to degree
-  /// space.getDegree() - 1 (the flow's derivative costs one degree), for one start branch
+  /// The pullback F(., t) at x as a jet of the given degree (getJetSpace), valid to degree
+  /// degree - 1 (the flow's derivative costs one degree), for one start branch
   /// (SwitchedFlow::getStartBranches of x), mean over tied crossing orders.
-  JetField calcPullbackJet(const JetSpace& space, const Eigen::VectorXd& x,
-                           const PeriodicInput& input, double t,
-                           const std::vector<int>& start_branch, bool check_fit = false);
+  JetField calcPullbackJet(int degree, const Eigen::VectorXd& x, const PeriodicInput& input,
+                           double t, const std::vector<int>& start_branch, bool check_fit = false);
+  /// The jet space (n variables) of the given degree that every jet of this object uses.
+  const JetSpace& getJetSpace(int degree);
 
   long getSystemEvaluations() const;
   double getQuadraticDeviation() const;
@@ -114,6 +118,8 @@ class ExactHigherOrderAveraging {
   struct Averages;
   struct Workspace;
   const BranchJetModel& getModel(const std::vector<int>& sigma);
+  const BranchJetModel::QuadraticJets& getQuadraticJets(const std::vector<int>& sigma, int degree,
+                                                        bool check_fit);
   MechanicalPullbackSystem makeFittedPullbackSystem();
   JetField calcFlowJet(Workspace& w, const FlowEvaluation& flow, double s);
   Averages calcAverages(const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree,
@@ -125,6 +131,8 @@ class ExactHigherOrderAveraging {
   Eigen::VectorXd x_fit_;
   ExactHigherOrderOptions options_;
   std::map<std::vector<int>, BranchJetModel> models_;
+  std::map<int, JetSpace> spaces_;
+  std::map<std::tuple<std::vector<int>, int, bool>, BranchJetModel::QuadraticJets> quadratic_;
   long pullback_evaluations_ = 0;
 };
 

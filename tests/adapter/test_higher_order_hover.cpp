@@ -8,7 +8,7 @@
 //  - A_2nd, A_3rd carry error estimates far below their entries; the per-term split sums to A;
 //  - the symmetric operating point puts the flaps at -epsilon;
 //  - the smoothed construction at the paper's n;
-//  - bad settings: order 4, the exact method at order 2.
+//  - bad settings: order 4, --n with the exact method.
 // Each hawkmoth analysis takes about a second: results are cached per binary.
 #include <gtest/gtest.h>
 
@@ -184,13 +184,16 @@ TEST(HigherOrderHover, SmoothedJetsReproduceFirstOrderSmoothedSeries) {
 TEST(HigherOrderHover, BadSettingsAreRejected) {
   HigherOrderSettings s = seriesSettings(4);
   EXPECT_THROW(calcHigherOrderStability(hawkmoth(), s), std::invalid_argument);
+  // The smoothing belongs to the series method: with the exact pullback it is an error naming
+  // the option.
   s = seriesSettings(2);
   s.averaging.method = AveragingMethod::Exact;
+  s.averaging.smoothing = 18.5;
   try {
     calcHigherOrderStability(hawkmoth(), s);
-    ADD_FAILURE() << "exact at order 2 accepted";
+    ADD_FAILURE() << "exact with --n accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--method series"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--n"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parseOperatingPointChoice("middle"), std::invalid_argument);
 }

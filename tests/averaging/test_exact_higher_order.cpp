@@ -127,7 +127,6 @@ TEST(ExactHigherOrder, PullbackJetMatchesTheFlowAcrossCrossings) {
   Eigen::VectorXd x(6);
   x << 0.2, 0.15, -0.1, 0.3, 0.25, -0.4;
   fa::ExactHigherOrderAveraging exact(sys, x);
-  const fa::JetSpace space(6, 3);
   const fa::MechanicalPullbackSystem pullback = makeBranchPullback(sys, input.getMean());
   int crossed = 0;
   for (double t : {0.05, 0.21, 0.33, 0.47, 0.58}) {
@@ -136,7 +135,7 @@ TEST(ExactHigherOrder, PullbackJetMatchesTheFlowAcrossCrossings) {
     crossed += static_cast<int>(
         probe.calcFlow(s, probe.getStartBranches()[0], false)[0].crossing_k.size());
     const std::vector<int> start = probe.getStartBranches()[0];
-    const fa::JetField F = exact.calcPullbackJet(space, x, input, t, start);
+    const fa::JetField F = exact.calcPullbackJet(3, x, input, t, start);
     const Eigen::VectorXd reference = fa::calcPullbackIntegrand(probe, input, t).pullback.value;
     EXPECT_LT(relative(fa::getJetValue(F), reference), kFitTolerance) << "t = " << t;
     const fa::VectorField field(6, [&](const Eigen::VectorXd& y) {
@@ -154,7 +153,7 @@ TEST(ExactHigherOrder, PullbackJetMatchesTheFlowAcrossCrossings) {
     const fa::Path gradient = [&](double h) {
       Eigen::VectorXd y = x;
       y[4] += h;
-      return fa::FieldValue{exact.calcPullbackJet(space, y, input, t, start)[3].getGradient(),
+      return fa::FieldValue{exact.calcPullbackJet(3, y, input, t, start)[3].getGradient(),
                             Eigen::VectorXd::Zero(6)};
     };
     const fa::VectorEstimate hessian = fa::calcRichardsonDerivative(gradient, 0.01, 0.0);
