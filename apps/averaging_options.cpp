@@ -160,6 +160,14 @@ nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h
   j["trimmed"] = h.trimmed;
   j["U_trim_first_order"] = h.first_order_trim.U;
   j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
+  if (h.method == averaging::AveragingMethod::Exact) {
+    // The exact method's higher orders use the branch fields (exact_higher_order.h); its
+    // first-order trim uses the physical speed model.
+    j["fields"] =
+        "exact pullback of the branch fields (small-perturbation speed, exactly quadratic in u)";
+    j["U_first_order_balance"] = h.first_order_balance_U;
+    j["U_trim_relative_to_first_order_balance"] = h.trim_relative_to_first_order_balance;
+  }
   if (!h.balance_row.empty()) j["balance_row"] = h.balance_row;
   j["A"] = toJson(st.jacobian.value);
   j["A_error"] = toJson(st.jacobian.error);

@@ -59,9 +59,11 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   }
   std::ostringstream out;
   out << std::setprecision(5);
-  out << kOrderNames[h.order] << "-order averaged stability of " << o.model << " (method series, "
-      << j["smoothing"].get<std::string>();
+  out << kOrderNames[h.order] << "-order averaged stability of " << o.model << " (method "
+      << j["method"].get<std::string>();
+  if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
   if (j.contains("n")) out << " n = " << j["n"].get<double>() << " s";
+  if (j.contains("fields")) out << ", " << j["fields"].get<std::string>();
   out << "; operating point " << averaging::toString(op) << ")\n";
   out << (h.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << h.trim.U
       << " N m per wing (first order: " << h.first_order_trim.U << ", eq. 19: " << h.trim.U_eq19
@@ -71,6 +73,9 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   if (!h.balance_row.empty())
     out << "U from the " << h.balance_row << " row; residual of the other rows (scaled) "
         << h.trim.trim.residual_norm << "\n";
+  if (h.method == averaging::AveragingMethod::Exact && h.trimmed && h.order >= 2)
+    out << "order-1 balance of the same fields: U = " << h.first_order_balance_U << " (order "
+        << h.order << " differs by " << h.trim_relative_to_first_order_balance << ")\n";
   out << "A = D(Lambda_1";
   for (int k = 2; k <= h.order; ++k) out << " + Lambda_" << k;
   out << "):\n";
@@ -104,11 +109,6 @@ void run(const StabilityCli& o) {
   const averaging::OperatingPointChoice op =
       averaging::parseOperatingPointChoice(o.operating_point);
   if (o.order >= 2) {
-    if (o.method != "series")
-      throw std::invalid_argument(
-          "--order " + std::to_string(o.order) + " needs --method series (got --method " +
-          o.method + (o.method_given ? "" : ", the default") +
-          "): higher-order terms of the exact pullback are not available in this version");
     runHigherOrder(o, op);
     return;
   }

@@ -170,9 +170,9 @@ TEST(averaging_cli, BadInputUnknownCoordinateInAtListsTheNames) {
   expectRejected(r, {"no_such_joint", "heave", "body_pitch", "flap_left", "flap_right"});
 }
 
-TEST(averaging_cli, BadInputSecondOrderIsRejected) {
-  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) + " --order 2");
-  expectRejected(r, {"--order", "2"});
+TEST(averaging_cli, BadInputFourthOrderIsRejected) {
+  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) + " --order 4");
+  expectRejected(r, {"--order", "4"});
 }
 
 // ---- stability --json keys ----

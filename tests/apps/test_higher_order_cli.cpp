@@ -73,10 +73,39 @@ TEST(higher_order_cli, BadInputOrderOutsideOneToThree) {
   }
 }
 
-TEST(higher_order_cli, BadInputExactMethodAtSecondOrder) {
-  const RunResult r =
-      runFlapbody("stability " + quoteShell(kHawkmoth) + " --order 2 --method exact");
-  expectRejected(r, {"--order 2", "--method series", "exact"});
+TEST(higher_order_cli, BadInputSmoothingWithExactMethodAtSecondOrder) {
+  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) +
+                                  " --order 2 --method exact --smoothing smoothed");
+  expectRejected(r, {"--smoothing", "series"});
+}
+
+TEST(higher_order_cli, ExactMethodAtSecondOrder) {
+  // The exact pullback of the branch fields (exact_higher_order.h), the default method: the same
+  // keys as the series plus the order-1 balance of the same fields; the command without
+  // --method gives the same numbers.
+  const nlohmann::json& j = stabilityJson("--order 2 --method exact");
+  ASSERT_TRUE(j.is_object());
+  for (const char* key : {"U_trim", "A", "A_error", "eigenvalues", "Lambda_terms", "by_order",
+                          "magnus_condition", "fields", "U_first_order_balance",
+                          "U_trim_relative_to_first_order_balance", "A_symmetric", "verdict"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "exact");
+  const size_t n = j["state"].size();
+  EXPECT_TRUE(isSquare(j["A"], n));
+  EXPECT_EQ(j["by_order"].size(), 2u);
+  // The paper: the second-order trim equals the first (here to a few 1e-6).
+  EXPECT_LT(std::abs(j["U_trim_relative_to_first_order_balance"].get<double>()), 1e-4);
+  for (size_t r = 0; r < n; ++r)
+    for (size_t c = 0; c < n; ++c) {
+      EXPECT_TRUE(std::isfinite(j["A"][r][c].get<double>()));
+      EXPECT_LT(j["A_error"][r][c].get<double>(),
+                1e-3 * std::max(1.0, std::abs(j["A"][r][c].get<double>())) + 1.0)
+          << r << ", " << c;
+    }
+  const nlohmann::json& d = stabilityJson("--order 2");
+  ASSERT_TRUE(d.is_object());
+  EXPECT_EQ(d["method"], "exact");
+  EXPECT_EQ(d["A"], j["A"]);
 }
 
 TEST(higher_order_cli, BadInputUnknownOperatingPoint) {
