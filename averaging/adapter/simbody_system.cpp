@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <set>
 #include <stdexcept>
 
 #include "plugin/hover_figures.h"
+#include "plugin/state_derivative.h"
 
 namespace flapbody::averaging {
 
@@ -53,51 +53,17 @@ void findTranslations(const FlapModel& model, std::set<int>& q_translation,
 struct Evaluator {
   FlapModel model;  // a shared handle: keeps the system alive
   sb::State state;
-  std::vector<int> free_q, free_u;
   std::vector<int> switch_wing;  // wing of each switch
   std::vector<int> speed_sigma;  // per wing for the Branch speed model (0: |v_p|)
-  int nq = 0, nu = 0;
 
   Eigen::VectorXd evaluate(const Eigen::VectorXd& x, const std::vector<int>& sigma, double tau,
                            SpeedModel speed_model) {
-    if (x.size() != nq + nu)
-      throw std::invalid_argument("evaluate: x has " + std::to_string(x.size()) +
-                                  " entries, the system " + std::to_string(nq + nu));
-    if (sigma.size() != switch_wing.size())
-      throw std::invalid_argument("evaluate: sigma has " + std::to_string(sigma.size()) +
-                                  " entries, the system " + std::to_string(switch_wing.size()) +
-                                  " switches");
-    for (int v : sigma)
-      if (v != 1 && v != -1)
-        throw std::invalid_argument("evaluate: sigma entry " + std::to_string(v) +
-                                    " is not +1 or -1");
-    // Free q and u; locked and prescribed entries untouched. Written only where they differ
-    // (bitwise) from the State's: updQ() invalidates Stage::Position and updU() Stage::Velocity
-    // even for equal values, and the callers move u at fixed q most of the time (the exact
-    // pullback's flow, Y = f(tau = 1) - f(tau = 0) at one x).
-    auto differs = [](double a, double b) { return std::memcmp(&a, &b, sizeof(double)) != 0; };
-    const sb::Vector& q_now = state.getQ();
-    bool q_changed = false;
-    for (int i = 0; i < nq && !q_changed; ++i) q_changed = differs(q_now[free_q[i]], x[i]);
-    if (q_changed) {
-      sb::Vector& q = state.updQ();
-      for (int i = 0; i < nq; ++i) q[free_q[i]] = x[i];
-    }
-    const sb::Vector& u_now = state.getU();
-    bool u_changed = false;
-    for (int i = 0; i < nu && !u_changed; ++i) u_changed = differs(u_now[free_u[i]], x[nq + i]);
-    if (u_changed) {
-      sb::Vector& u = state.updU();
-      for (int i = 0; i < nu; ++i) u[free_u[i]] = x[nq + i];
-    }
-    // Branches: only a change re-prescribes the pitch q (once for all wings).
-    std::vector<int> pitch_sign(model.getNumWings(), 0);
-    for (size_t k = 0; k < sigma.size(); ++k) {
-      const int w = switch_wing[k];
-      pitch_sign[w] = sigma[k];
-      speed_sigma[w] = sigma[k];
-    }
-    model.setStrokeSigns(state, pitch_sign);
+    // Free q and u (written only where they differ: the callers move u at fixed q most of the
+    // time, the exact pullback's flow, Y = f(tau = 1) - f(tau = 0) at one x), then the
+    // branches (only a change re-prescribes the pitch q, once for all wings).
+    setFreeState(model, state, x);
+    setSwitchBranches(model, state, switch_wing, sigma);
+    for (size_t k = 0; k < sigma.size(); ++k) speed_sigma[switch_wing[k]] = sigma[k];
     // Constant input and speed model (Stage::Dynamics).
     InputSettings& input = model.updInput(state);
     input.override_active = true;
@@ -106,26 +72,13 @@ struct Evaluator {
         state,
         speed_model == SpeedModel::Branch ? AeroSpeedModel::Branch : AeroSpeedModel::Physical,
         speed_sigma);
-    model.getSystem().realize(state, sb::Stage::Acceleration);
-    Eigen::VectorXd f(nq + nu);
-    const sb::Vector& qdot = state.getQDot();
-    for (int i = 0; i < nq; ++i) f[i] = qdot[free_q[i]];
-    const sb::Vector& udot = state.getUDot();
-    for (int i = 0; i < nu; ++i) f[nq + i] = udot[free_u[i]];
-    return f;
+    return calcFreeStateDerivative(model, state);
   }
 };
 
 }  // namespace
 
-std::vector<int> getSwitchWings(const FlapModel& model) {
-  std::vector<int> wings;
-  for (int w = 0; w < model.getNumWings(); ++w) {
-    const WingInfo& wing = model.getWing(w);
-    if (wing.pitch_motion && indexIn(model.getFreeUIndices(), wing.flap_u) >= 0) wings.push_back(w);
-  }
-  return wings;
-}
+std::vector<int> getSwitchWings(const FlapModel& model) { return getReversalWings(model); }
 
 SimbodyScales getScales(const FlapModel& model, const SimbodySystemOptions& options) {
   SimbodyScales scales;
@@ -154,10 +107,6 @@ SwitchedMechanicalSystem makeSwitchedSystem(const FlapModel& model,
   auto ev = std::make_shared<Evaluator>();
   ev->model = model;
   ev->state = model.getDefaultState();
-  ev->free_q = model.getFreeQIndices();
-  ev->free_u = model.getFreeUIndices();
-  ev->nq = model.getNumFreeQ();
-  ev->nu = model.getNumFreeU();
   ev->switch_wing = getSwitchWings(model);
   ev->speed_sigma.assign(model.getNumWings(), 0);
   // The override stays on for the State's lifetime; realize once so that the first
@@ -166,14 +115,15 @@ SwitchedMechanicalSystem makeSwitchedSystem(const FlapModel& model,
   model.getSystem().realize(ev->state, sb::Stage::Acceleration);
 
   SwitchedMechanicalSystem sys;
-  sys.nq = ev->nq;
-  sys.nu = ev->nu;
+  const std::vector<int>& free_q = model.getFreeQIndices();
+  const std::vector<int>& free_u = model.getFreeUIndices();
+  sys.nq = model.getNumFreeQ();
+  sys.nu = model.getNumFreeU();
   sys.names = model.getStateNames();
-  for (int w : ev->switch_wing)
-    sys.switch_u.push_back(indexIn(ev->free_u, model.getWing(w).flap_u));
+  for (int w : ev->switch_wing) sys.switch_u.push_back(indexIn(free_u, model.getWing(w).flap_u));
   for (sb::MobilizedBodyIndex ix : model.getActuated()) {
     const int u = model.getMatter().getMobilizedBody(ix).getFirstUIndex(ev->state);
-    const int k = indexIn(ev->free_u, u);
+    const int k = indexIn(free_u, u);
     if (k >= 0) sys.actuated_u.push_back(k);
   }
 
@@ -181,10 +131,9 @@ SwitchedMechanicalSystem makeSwitchedSystem(const FlapModel& model,
   std::set<int> q_translation, u_translation;
   findTranslations(model, q_translation, u_translation);
   sys.scale.resize(sys.size());
-  for (int i = 0; i < sys.nq; ++i)
-    sys.scale[i] = q_translation.count(ev->free_q[i]) ? ref.length : 1.0;
+  for (int i = 0; i < sys.nq; ++i) sys.scale[i] = q_translation.count(free_q[i]) ? ref.length : 1.0;
   for (int i = 0; i < sys.nu; ++i)
-    sys.scale[sys.nq + i] = (u_translation.count(ev->free_u[i]) ? ref.length : 1.0) * ref.rate;
+    sys.scale[sys.nq + i] = (u_translation.count(free_u[i]) ? ref.length : 1.0) * ref.rate;
 
   sys.evaluate = [ev](const Eigen::VectorXd& x, const std::vector<int>& sigma, double tau,
                       SpeedModel speed_model) { return ev->evaluate(x, sigma, tau, speed_model); };

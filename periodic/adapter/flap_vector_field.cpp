@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "plugin/hover_figures.h"
+#include "plugin/state_derivative.h"
 
 namespace flapbody::periodic {
 
@@ -62,42 +63,16 @@ struct FlapVectorField::Impl {
   double rate = 1;
   long evaluations = 0;
 
-  void setX(double t, const Eigen::VectorXd& x) {
-    if (x.size() != nq + nu)
-      throw std::invalid_argument("FlapVectorField: x has " + std::to_string(x.size()) +
-                                  " entries, the model's state " + std::to_string(nq + nu));
+  void set(double t, const Eigen::VectorXd& x, const std::vector<int>& sigma) {
     state.setTime(t);
-    sb::Vector& q = state.updQ();
-    for (int i = 0; i < nq; ++i) q[free_q[i]] = x[i];
-    sb::Vector& u = state.updU();
-    for (int i = 0; i < nu; ++i) u[free_u[i]] = x[nq + i];
-  }
-
-  void setBranches(const std::vector<int>& sigma) {
-    if (sigma.size() != switch_wing.size())
-      throw std::invalid_argument("FlapVectorField: sigma has " + std::to_string(sigma.size()) +
-                                  " entries, the model " + std::to_string(switch_wing.size()) +
-                                  " switches");
-    std::vector<int> sign(model.getNumWings(), 0);
-    for (size_t k = 0; k < sigma.size(); ++k) {
-      if (sigma[k] != 1 && sigma[k] != -1)
-        throw std::invalid_argument("FlapVectorField: sigma entry " + std::to_string(sigma[k]) +
-                                    " is not +1 or -1");
-      sign[switch_wing[k]] = sigma[k];
-    }
+    setFreeState(model, state, x);
     // Only a change re-prescribes the pitch q (once for all wings, Stage::Time).
-    model.setStrokeSigns(state, sign);
+    setSwitchBranches(model, state, switch_wing, sigma);
   }
 
   Eigen::VectorXd derivative() {
-    model.getSystem().realize(state, sb::Stage::Acceleration);
     ++evaluations;
-    Eigen::VectorXd f(nq + nu);
-    const sb::Vector& qdot = state.getQDot();
-    for (int i = 0; i < nq; ++i) f[i] = qdot[free_q[i]];
-    const sb::Vector& udot = state.getUDot();
-    for (int i = 0; i < nu; ++i) f[nq + i] = udot[free_u[i]];
-    return f;
+    return calcFreeStateDerivative(model, state);
   }
 };
 
@@ -121,15 +96,12 @@ FlapVectorField::FlapVectorField(const FlapModel& model, const FlapFieldOptions&
   // The model's own schedule: no override (the averaging adapter's constant-input trick is
   // not wanted here), the physical strip speed (the default).
   model.updInput(m.state).override_active = false;
-  for (int w = 0; w < model.getNumWings(); ++w) {
+  m.switch_wing = getReversalWings(model);
+  for (int w : m.switch_wing) {
     const WingInfo& wing = model.getWing(w);
-    const int k = indexIn(m.free_u, wing.flap_u);
-    if (wing.pitch_motion && k >= 0) {
-      m.switch_wing.push_back(w);
-      m.switch_x.push_back(m.nq + k);
-      const int q = model.getMatter().getMobilizedBody(wing.flap_mobilizer).getFirstQIndex(m.state);
-      m.switch_q.push_back(indexIn(m.free_q, q));
-    }
+    m.switch_x.push_back(m.nq + indexIn(m.free_u, wing.flap_u));
+    const int q = model.getMatter().getMobilizedBody(wing.flap_mobilizer).getFirstQIndex(m.state);
+    m.switch_q.push_back(indexIn(m.free_q, q));
   }
   for (sb::MobilizedBodyIndex ix : model.getActuated()) {
     const int q = model.getMatter().getMobilizedBody(ix).getFirstQIndex(m.state);
@@ -191,8 +163,7 @@ const std::vector<int>& FlapVectorField::getActuatedQIndex() const { return impl
 
 Eigen::VectorXd FlapVectorField::evaluate(double t, const Eigen::VectorXd& x,
                                           const std::vector<int>& sigma) {
-  impl_->setX(t, x);
-  impl_->setBranches(sigma);
+  impl_->set(t, x, sigma);
   return impl_->derivative();
 }
 
@@ -204,8 +175,7 @@ sb::State FlapVectorField::makeState(double t, const Eigen::VectorXd& x,
                                      const std::vector<int>& sigma) const {
   Impl& m = *impl_;
   sb::State saved = m.state;  // keep this field's State as it was
-  m.setX(t, x);
-  m.setBranches(sigma);
+  m.set(t, x, sigma);
   m.model.getSystem().realize(m.state, sb::Stage::Velocity);
   sb::State out = m.state;
   m.state = saved;
