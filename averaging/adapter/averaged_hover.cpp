@@ -121,6 +121,16 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     // at the solution (only its rank would be reported; the result does not use it).
     to.richardson.max_levels = 5;
     to.jacobian_at_solution = false;
+    if (out.options.method == AveragingMethod::Exact) {
+      // The exact Lambda_1 costs about 170 system evaluations: one numerical Jacobian of two
+      // tableau rows (an extrapolated central difference per unknown, 20 Lambda_1), then
+      // Broyden updates (one Lambda_1 per step; a fresh Jacobian only where a step falls short,
+      // see trim.h). Measured at the hawkmoth's trim: 24 Lambda_1 instead of 95, the same
+      // tolerance met (scaled residual 6e-14 after 3 steps against 1.3e-11 after 2).
+      to.jacobian_update = TrimJacobianUpdate::Broyden;
+      to.richardson.max_levels = 2;
+      to.richardson.min_levels = 2;
+    }
     out.trim = solveTrimOrThrow(p, to);
     out.U = out.trim.parameters[0];
     out.state = out.trim.state;
@@ -154,6 +164,14 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
   StabilityOptions so;
   so.coordinate_names = sys.names;
   so.label_scale = sys.scale;
+  if (out.trim.options.method == AveragingMethod::Exact) {
+    // The exact Lambda_1 is smooth on each side of phi-dot_k = 0 but not across (ANALYSIS.md):
+    // where the trim sits on the surface (the switching velocities are put exactly at 0 above),
+    // the flap-rate columns of A are the mean of the one-sided derivatives, by the all-powers
+    // tableau (numerical_derivative.h). The even tableau converged there only like O(h) and ran
+    // all 10 rows (estimates 1e-2); the all-powers one stops after 7-8 rows at 1e-8 relative.
+    for (int k : sys.switch_u) so.derivative.surface_coordinates.push_back(sys.nq + k);
+  }
   out.stability = analyzeStability(avg.makeField(), x, so);
 
   std::vector<StabilityTerm> terms;
@@ -165,7 +183,7 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
     terms = {{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)},
              {"pullback correction", 1.0, avg.makeTermField(1)}};
   }
-  out.terms = calcTermJacobians(terms, x);
+  out.terms = calcTermJacobians(terms, x, so.derivative);
 
   // The paper's symmetric coordinates for a two-wing model with heave and pitch.
   const std::vector<int> wings = getSwitchWings(model);

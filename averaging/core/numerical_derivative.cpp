@@ -75,8 +75,17 @@ VectorEstimate calcTableauDerivative(const VectorField& field, const Eigen::Vect
                                      const Eigen::VectorXd& v, const DerivativeOptions& o) {
   const double norm_v = calcScaledNorm(v, field.getScale());
   const Path path = [&field, &x, &v](double t) { return field.calcValueWithError(x + t * v); };
+  RichardsonOptions richardson = o.richardson;
+  for (int i : o.surface_coordinates) {
+    if (i < 0 || i >= x.size()) {
+      throw std::invalid_argument("numerical derivative: surface coordinate " + std::to_string(i) +
+                                  " outside [0, " + std::to_string(x.size()) + ")");
+    }
+    // The path crosses the surface x_i = 0 at t = 0: smooth on each side only.
+    if (x(i) == 0 && v(i) != 0) richardson.expansion = RichardsonExpansion::AllPowers;
+  }
   return calcRichardsonDerivative(path, o.initial_step / norm_v,
-                                  calcStepNoise(x, field.getScale(), norm_v), o.richardson);
+                                  calcStepNoise(x, field.getScale(), norm_v), richardson);
 }
 
 void accumulate(VectorEstimate& total, const VectorEstimate& part) {

@@ -22,9 +22,18 @@
 // Worked example: pendulum Z(theta, omega) = [omega; (g/l) sin theta], S = {1} (omega):
 // DZ(x) [1; 0] goes through the tableau (about 10-20 evaluations, error ~1e-13 relative),
 // DZ(x) [0; 1] = [1; 0] takes 4 evaluations and is exact to rounding.
+// Switching surfaces: a field that is smooth on each side of x_i = 0 but not across it (the
+// exact Lambda_1 in a switching velocity, ANALYSIS.md: on the surface a quantity is the mean of
+// its one-sided limits) can name i in DerivativeOptions::surface_coordinates. Where x_i == 0
+// exactly and the direction moves x_i, the tableau part uses RichardsonExpansion::AllPowers
+// (richardson_derivative.h): the result is the mean of the one-sided derivatives, converged and
+// with a tableau error estimate, instead of an O(h) tableau that runs every row. Off the surface
+// (x_i != 0) nothing changes.
 // Error estimates are designed to bound the true error on smooth fields (tested on fields with
 // known derivatives) and to stay large where differences converge only like O(h) (fields that
 // are piecewise smooth across a switching surface; see richardson_derivative.h).
+#include <vector>
+
 #include "averaging/core/estimate.h"
 #include "averaging/core/richardson_derivative.h"
 #include "averaging/core/vector_field.h"
@@ -45,6 +54,9 @@ struct DerivativeOptions {
   /// false: ignore analytic Jacobians and affine forms (to test the numerics on known fields).
   bool use_analytic_jacobian = true;
   RichardsonOptions richardson;
+  /// Coordinates i on whose zero the field is only piecewise smooth (smooth on each side):
+  /// used where x_i == 0 exactly (see the file comment). Indices in [0, n).
+  std::vector<int> surface_coordinates;
 };
 
 /// max_i |v_i| / scale_i: the size of v in units of the scale. v, scale: dimension n.

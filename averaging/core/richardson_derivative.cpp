@@ -51,8 +51,12 @@ bool applyLowOrderTest(const std::vector<std::vector<Eigen::ArrayXd>>& tableau,
                        int column, Eigen::Index k, double kept_value, const RichardsonOptions& o,
                        double& error) {
   const int rows = static_cast<int>(tableau.size());
-  const double ratio_limit = std::pow(o.step_ratio, -o.low_order_threshold);
   const int m = column;
+  // Even: column m falls like c^-(2m+2); all powers: like c^-(m+1), low order below m + 0.5.
+  const double threshold = o.expansion == RichardsonExpansion::AllPowers
+                               ? std::min(o.low_order_threshold, m + 0.5)
+                               : o.low_order_threshold;
+  const double ratio_limit = std::pow(o.step_ratio, -threshold);
   auto difference = [&](int r) { return tableau[r][m](k) - tableau[r - 1][m](k); };
   auto isMeaningful = [&](int r) {
     return std::abs(difference(r)) > o.noise_margin * (floors[r][m](k) + floors[r - 1][m](k));
@@ -88,12 +92,13 @@ struct Tableau {
 Tableau buildTableau(const Path& path, double initial_step, double step_noise,
                      const RichardsonOptions& o) {
   const double c = o.step_ratio;
-  const double c2 = c * c;
+  // The factor by which the removed error term shrinks per row: h^2 (even) or h (all powers).
+  const double row_factor = o.expansion == RichardsonExpansion::AllPowers ? c : c * c;
   const double inf = std::numeric_limits<double>::infinity();
   // Noise gain of column j: A(i, j) = (f A(i, j-1) - A(i-1, j-1)) / (f - 1), f = c^(2j).
   std::vector<double> gain(o.max_levels, 1.0);
   for (int j = 1; j < o.max_levels; ++j) {
-    const double f = std::pow(c2, j);
+    const double f = std::pow(row_factor, j);
     gain[j] = gain[j - 1] * (f + 1) / (f - 1);
   }
   Tableau t;
@@ -102,6 +107,9 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
   // Whether that best entry is limited by its rounding floor (spread <= floor): later rows have
   // smaller steps and larger floors, so they cannot improve on it by much.
   std::vector<bool> best_at_floor;
+  std::vector<Eigen::ArrayXd> best_after_row;  // running_best after each row (stagnation stop)
+  const bool stagnation_stop =
+      o.expansion == RichardsonExpansion::AllPowers && o.stagnation_rows > 0;
   double h = initial_step;
   for (int i = 0; i < o.max_levels; ++i, h /= c) {
     const FieldValue plus = path(h);
@@ -129,7 +137,7 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
     Eigen::ArrayXd floor_max = noise;  // max of the column-0 floors an entry is built from
     double f = 1;
     for (int j = 1; j <= i; ++j) {
-      f *= c2;
+      f *= row_factor;
       const auto& row = t.entries[i];
       const auto& up = t.entries[i - 1];
       const Eigen::ArrayXd a = (f * row[j - 1] - up[j - 1]) / (f - 1);
@@ -151,6 +159,7 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
       t.floors[i].push_back(gain[j] * floor_max);
     }
 
+    best_after_row.push_back(running_best);
     if (i >= 1 && i + 1 >= o.min_levels) {
       // Ridders stops when the highest order gets worse; that only means rounding when
       // rounding can explain it. Otherwise (a kink inside the steps) smaller steps may help.
@@ -164,7 +173,10 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
             running_best(k) <=
                 o.absolute_tolerance + o.relative_tolerance * std::abs(t.entries[i][i](k)) ||
             (o.stop_at_floor && best_at_floor[k]);
-        all_done = all_done && (diverging || converged);
+        const bool stagnated =
+            stagnation_stop && i >= o.stagnation_rows &&
+            running_best(k) > o.stagnation_factor * best_after_row[i - o.stagnation_rows](k);
+        all_done = all_done && (diverging || converged || stagnated);
       }
       if (all_done) break;
     }

@@ -18,7 +18,8 @@
 // component has met its tolerance, or its diagonal error grows (Ridders' stop) AND rounding can
 // explain the growth (within noise_margin of the floor), or the best entry so far is limited by
 // its rounding floor (stop_at_floor); a kink inside the coarse steps also makes the diagonal
-// grow, and there smaller steps do help.
+// grow, and there smaller steps do help. With RichardsonExpansion::AllPowers rows also stop when
+// the best entry has stagnated (stagnation_rows).
 //
 // Piecewise-smooth paths. Across a switching surface (hover at phi-dot = 0) the expansion has
 // odd powers: A(i, 0) = g'(0) + b h_i + ... Every column then converges only like O(h), and the
@@ -34,6 +35,17 @@
 // cannot be told apart from one at 0: the result is that mean, flagged low order.
 // include_one_sided_gap widens the estimate by |D+ - D-| for that case (also for C^1 kinks,
 // jumps of g'', near the finest step, which the order test can miss).
+// A path known to be smooth on each side of t = 0 but not across it (x on a switching surface,
+// the direction crossing it): RichardsonExpansion::AllPowers. With g(t) = g0 + a_1+ t + a_2+ t^2
+// + ... for t > 0 and a_k- for t < 0, the central difference is
+//   A(i, 0) = (a_1+ + a_1-)/2 + (a_2+ - a_2-)/2 h_i + (a_3+ + a_3-)/2 h_i^2 + ...
+// a series in every power of h whose limit is the mean of the one-sided derivatives (the
+// convention on the switching surface). Column j then removes the h^j term, f = c^j instead of
+// c^(2j); the order test expects column m to fall like c^-(m+1) and flags an entry below order
+// m + 0.5 (capped at low_order_threshold). The even tableau on such a path converges only like
+// O(h) and runs every row (the hawkmoth's flap-rate columns of A: 10 rows, estimates 1e-2).
+// Worked example: g(t) = t + t |t| (a kink of g'): central differences 1 + h_i, O(h); all powers:
+// column 1 is exact (1 to rounding from the second row on).
 // Limits: the rounding floor assumes values accurate to relative_noise; a badly conditioned
 // field (large cancelling terms, large arguments of periodic functions) needs a larger value.
 // Cost: 2 path evaluations per row, at most 2 * max_levels (+1 with include_one_sided_gap).
@@ -44,7 +56,15 @@
 
 namespace flapbody::averaging {
 
+/// The expansion of the central difference in the step h (see the file comment).
+///  Even:      g smooth at 0: h^2, h^4, ... (the classical tableau).
+///  AllPowers: g smooth on each side of 0 only: h, h^2, h^3, ...; the limit is the mean of the
+///             one-sided derivatives.
+enum class RichardsonExpansion { Even, AllPowers };
+
 struct RichardsonOptions {
+  /// Powers of h the tableau removes.
+  RichardsonExpansion expansion = RichardsonExpansion::Even;
   /// c > 1: h_(i+1) = h_i / c. Ridders' classic value 1.4.
   double step_ratio = 1.4;
   /// Rows of the tableau (>= 2). Each costs two path evaluations.
@@ -72,6 +92,13 @@ struct RichardsonOptions {
   double noise_margin = 10.0;
   /// Cap of the observed ratio rho in the tail bound rho / (1 - rho) (0.9: factor 9).
   double max_tail_ratio = 0.9;
+  /// AllPowers only: a component is also done when its best max(spread, floor) has not fallen
+  /// below stagnation_factor times its value stagnation_rows rows earlier. The path is smooth on
+  /// each side of 0, so no kink can hide inside the coarse steps (which is why the even tableau
+  /// has no such stop): a best entry that stopped improving is at its rounding limit, and later
+  /// rows only raise the floor. 0 rows: off.
+  int stagnation_rows = 2;
+  double stagnation_factor = 0.5;
   /// false (default): the target at a kink is the mean of the one-sided derivatives (the
   /// convention on the switching surface). true: one more path evaluation, g(0), gives the
   /// one-sided gap |g(h) - 2 g(0) + g(-h)| / h of every row; where it does not fall like h over

@@ -270,6 +270,7 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
 
   auto computeJacobian = [&](const Eigen::VectorXd& y, Eigen::MatrixXd& js) {
     calcUnknownJacobian(eval, s, y, o, r.jacobian, r.jacobian_error);
+    ++r.jacobian_evaluations;
     js = s.residual_scale.cwiseInverse().asDiagonal() * r.jacobian * d.asDiagonal();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(js);
     svd.setThreshold(o.rank_tolerance);
@@ -283,35 +284,51 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
     r.converged = true;
     r.stop_reason = "converged";
   }
+  const bool broyden = o.jacobian_update == TrimJacobianUpdate::Broyden;
+  Eigen::MatrixXd js;            // the scaled Jacobian of the next step
+  bool need_jacobian = true;     // js must be a fresh numerical Jacobian at current.y
   while (r.stop_reason.empty()) {
     if (r.iterations >= o.max_iterations) {
       r.stop_reason = "max_iterations";
       break;
     }
     ++r.iterations;
-    Eigen::MatrixXd js;
-    computeJacobian(current.y, js);
-    jacobian_current = true;
+    if (need_jacobian || !broyden) {
+      computeJacobian(current.y, js);
+      jacobian_current = true;
+      need_jacobian = false;
+    }
+    // jacobian_current: js is the numerical Jacobian at current.y (not a secant update).
+    const bool fresh = jacobian_current;
+    // A failure seen with a secant Jacobian is retried with a fresh one.
+    auto retryOrStop = [&](const char* reason) {
+      if (!fresh) {
+        need_jacobian = true;
+        --r.iterations;  // the same iteration again, with a fresh Jacobian
+      } else {
+        r.stop_reason = reason;
+      }
+    };
     if (!js.allFinite()) {
-      r.stop_reason = "non_finite_jacobian";
-      break;
+      retryOrStop("non_finite_jacobian");
+      continue;
     }
     const Eigen::VectorXd gradient = js.transpose() * current.scaled;
-    const double js_norm = r.singular_values.size() ? r.singular_values(0) : 0.0;
-    if (gradient.norm() <= o.stationarity_tolerance * js_norm * current.scaled.norm()) {
-      r.stop_reason = "stationary";  // a minimum of |r|^2 with r != 0: no solution nearby
-      break;
-    }
-    // Least-squares, least-norm scaled step with a relative rank tolerance.
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(js, Eigen::ComputeThinU | Eigen::ComputeThinV);
     svd.setThreshold(o.rank_tolerance);
+    const double js_norm = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
+    if (gradient.norm() <= o.stationarity_tolerance * js_norm * current.scaled.norm()) {
+      retryOrStop("stationary");  // a minimum of |r|^2 with r != 0: no solution nearby
+      continue;
+    }
+    // Least-squares, least-norm scaled step with a relative rank tolerance.
     Eigen::VectorXd dz = -svd.solve(current.scaled);
     const double dz_norm = dz.cwiseAbs().maxCoeff();
     if (dz_norm > o.max_step) dz *= o.max_step / dz_norm;
     const double slope = 2.0 * current.scaled.dot(js * dz);  // phi'(0) along dz
     if (!(slope < 0)) {
-      r.stop_reason = "no_descent";
-      break;
+      retryOrStop("no_descent");
+      continue;
     }
     const Eigen::VectorXd dy = d.cwiseProduct(dz);
     double alpha = 1.0;
@@ -326,8 +343,19 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
       alpha *= o.backtrack_factor;
     }
     if (!accepted) {
-      r.stop_reason = "line_search";
-      break;
+      retryOrStop("line_search");
+      continue;
+    }
+    if (broyden) {
+      // Broyden's good update in the scaled variables: J_s dz_taken = the residual change.
+      const Eigen::VectorXd step = alpha * dz;
+      const double step_norm2 = step.squaredNorm();
+      if (step_norm2 > 0) {
+        js += (trial.scaled - current.scaled - js * step) * step.transpose() / step_norm2;
+      }
+      if (!(std::sqrt(trial.merit) <= o.broyden_refresh_ratio * std::sqrt(current.merit))) {
+        need_jacobian = true;
+      }
     }
     current = std::move(trial);
     jacobian_current = false;
@@ -340,8 +368,8 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
     }
   }
   if (!jacobian_current && o.jacobian_at_solution) {
-    Eigen::MatrixXd js;
-    computeJacobian(current.y, js);
+    Eigen::MatrixXd final_js;
+    computeJacobian(current.y, final_js);
   }
   fillResult(r, current, eval, s);
   return r;

@@ -24,6 +24,8 @@
 //     (richardson_derivative.h) per unknown, step h_j = initial_step * scale_j, with an error
 //     estimate per entry (the field's own error bound is its noise floor). Cost: 6 to 16
 //     evaluations of Lambda per unknown and iteration (fewer rows: TrimOptions::richardson).
+//     With TrimJacobianUpdate::Broyden only the first iteration (and any refresh) does this; the
+//     others update J by Broyden's rank-one formula from the step they took.
 //  2. The scaled step dz = -J_s^+ r_s, J_s = W J D (D = diag(unknown scales)), by the SVD
 //     (Eigen::JacobiSVD, least-norm pseudo-inverse) with a relative rank tolerance: singular values
 //     below rank_tolerance * sigma_max are treated as zero. So the step is least-squares when the
@@ -108,6 +110,20 @@ inline RichardsonOptions makeTrimRichardsonOptions() {
   return r;
 }
 
+/// How trim keeps its Jacobian between iterations.
+///  Recompute: a fresh numerical Jacobian (one Richardson tableau per unknown) every iteration:
+///             Gauss-Newton, quadratic convergence near the solution.
+///  Broyden:   the numerical Jacobian J_s of the first iteration, then Broyden's rank-one
+///             ("good") update after every accepted step dz (scaled) with the change df of the
+///             scaled residual, J_s += (df - J_s dz) dz^T / (dz^T dz): no field evaluations
+///             beyond the step's own, superlinear convergence. A fresh numerical Jacobian is
+///             taken when a step reduces |r_s|_2 by less than broyden_refresh_ratio, or when the
+///             updated one gives no descent, no acceptable step or a stationary point (so a
+///             failure is never reported from a secant Jacobian). For an expensive field (the
+///             exact Lambda_1: about 170 system evaluations each, a tableau column 6-10 of them)
+///             this replaces most Jacobians by one evaluation each.
+enum class TrimJacobianUpdate { Recompute, Broyden };
+
 struct TrimOptions {
   /// Converged when |Lambda_i| <= residual_tolerance * residual_scale_i + error_factor * e_i.
   double residual_tolerance = 1e-10;
@@ -131,6 +147,10 @@ struct TrimOptions {
   RichardsonOptions richardson = makeTrimRichardsonOptions();
   /// Recompute the Jacobian at the final point (for rank and singular values there).
   bool jacobian_at_solution = true;
+  /// Jacobian between iterations (see TrimJacobianUpdate).
+  TrimJacobianUpdate jacobian_update = TrimJacobianUpdate::Recompute;
+  /// Broyden: a fresh numerical Jacobian when |r_s|_2 falls by less than this factor in a step.
+  double broyden_refresh_ratio = 0.5;
 };
 
 struct TrimResult {
@@ -141,7 +161,9 @@ struct TrimResult {
   Eigen::VectorXd scaled_residual;  ///< Lambda_i / residual_scale_i
   double residual_norm = 0;         ///< |scaled_residual|_inf (what the tolerance tests)
   double residual_norm2 = 0;        ///< |scaled_residual|_2 (the line search's merit, rooted)
-  int iterations = 0;               ///< Newton iterations taken (Jacobians computed)
+  int iterations = 0;               ///< Newton iterations taken (steps accepted or tried)
+  int jacobian_evaluations = 0;     ///< numerical Jacobians computed (= iterations with
+                                    ///< Recompute; fewer with Broyden; + 1 at the solution)
   int field_evaluations = 0;        ///< calls of Lambda
   bool converged = false;
   /// "converged", or why not: "max_iterations", "line_search" (no acceptable step),
@@ -156,9 +178,10 @@ struct TrimResult {
   std::vector<std::string> unknown_names;
   /// Names of the n components of x and of Lambda (from the problem, or "x[i]").
   std::vector<std::string> coordinate_names;
-  /// The last Jacobian d Lambda / d y (n x (velocities + parameters), unscaled), its error
-  /// estimate, the singular values of the scaled Jacobian J_s and its numerical rank. A rank
-  /// below the number of unknowns reports neutral directions (not all unknowns determined).
+  /// The last numerical Jacobian d Lambda / d y (n x (velocities + parameters), unscaled; not
+  /// a Broyden update), its error estimate, the singular values of the scaled Jacobian J_s and
+  /// its numerical rank. A rank below the number of unknowns reports neutral directions (not
+  /// all unknowns determined).
   Eigen::MatrixXd jacobian;
   Eigen::MatrixXd jacobian_error;
   Eigen::VectorXd singular_values;
