@@ -4,7 +4,8 @@
 // re-solved (U re-trimmed: the flap excursion falls like 1/omega), and each averaging method's
 // eigenvalues are set beside the Floquet exponents of the orbit: how far the re-trimmed U and
 // the matched exponents are from the Floquet result, at the orbit's t = 0 state (the
-// stroboscopic/VOC point) and at the averaged trim. Orders 1-3 (series), 1 (exact): apps/floquet_comparison.h.
+// stroboscopic/VOC point) and at the averaged trim. Orders 1-3 (series), 1 (exact):
+// apps/floquet_comparison.h.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -105,6 +106,13 @@ void run(const ConvergenceCli& o) {
         << std::setw(10) << (r.orbit.flap_amplitude.empty() ? 0.0 : r.orbit.flap_amplitude[0])
         << std::setw(11) << f.analysis.leading_modulus << "  ";
     for (const auto& c : cs) {
+      if (!c.not_available.empty()) {
+        methods_json.push_back({{"order", c.order},
+                                {"method", c.method},
+                                {"operating_point", c.operating_point},
+                                {"not_available", c.not_available}});
+        continue;
+      }
       const double du = c.U / r.orbit.U - 1, dl = exponentDistance(c, f);
       methods_json.push_back({{"order", c.order},
                               {"method", c.method},

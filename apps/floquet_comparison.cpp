@@ -2,6 +2,7 @@
 
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include "apps/averaging_options.h"
 #include "averaging/adapter/higher_order_hover.h"
@@ -21,7 +22,6 @@ std::vector<AveragedComparison> compareWithAveraging(
     mu[i] = floquet.analysis.multipliers[i].mu;
   for (int order : averagingOrders()) {
     for (const std::string& method : methods) {
-      if (order >= 2 && method != "series") continue;  // exact: first order only (issue 4)
       for (const std::string point : {"orbit_t0", "averaged_trim"}) {
         if (progress) progress("comparison: " + method + " averaging at " + point);
         averaging::AveragingSettings s;
@@ -46,12 +46,18 @@ std::vector<AveragedComparison> compareWithAveraging(
           c.U = a.trim.U;
           st = &a.stability;
         } else {
-          // Orders 2 and 3 at the same operating point and U (series method: the higher
-          // orders of the exact pullback are not built; compareWithAveraging skips them).
+          // Orders 2 and 3 at the same operating point and U.
           averaging::HigherOrderSettings hs;
           hs.averaging = s;
           hs.order = order;
-          h = averaging::calcHigherOrderStability(model, hs);
+          try {
+            h = averaging::calcHigherOrderStability(model, hs);
+          } catch (const std::invalid_argument& e) {
+            c.not_available = e.what();
+            if (progress) progress("comparison: " + c.not_available);
+            out.push_back(c);
+            continue;
+          }
           c.U = h.trim.U;
           st = &h.stability;
         }
@@ -73,6 +79,13 @@ nlohmann::json comparisonJson(const std::vector<AveragedComparison>& cs,
                               const periodic::HoverFloquet& floquet) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& c : cs) {
+    if (!c.not_available.empty()) {
+      j.push_back({{"order", c.order},
+                   {"method", c.method},
+                   {"operating_point", c.operating_point},
+                   {"not_available", c.not_available}});
+      continue;
+    }
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& m : c.matches) {
       const auto& mu = floquet.analysis.multipliers[m.multiplier_index];
@@ -114,6 +127,11 @@ std::string formatComparison(const std::vector<AveragedComparison>& cs,
   std::ostringstream out;
   out << std::setprecision(5);
   for (const auto& c : cs) {
+    if (!c.not_available.empty()) {
+      out << "\norder " << c.order << ", " << c.method << " averaging at " << c.operating_point
+          << ": not available (" << c.not_available << ")\n";
+      continue;
+    }
     out << "\norder " << c.order << ", " << c.method << " averaging at " << c.operating_point
         << " (U = " << c.U << " N m, verdict " << c.verdict << ")\n";
     out << "  " << std::setw(26) << "mu (Floquet)" << std::setw(11) << "+-"
@@ -132,7 +150,7 @@ std::string formatComparison(const std::vector<AveragedComparison>& cs,
     // first averaged-trim comparison.
     const AveragedComparison* ref = &cs[0];
     for (const auto& c : cs)
-      if (c.operating_point == "averaged_trim" &&
+      if (c.order == 1 && c.operating_point == "averaged_trim" &&
           (ref->operating_point != "averaged_trim" || c.method == "exact"))
         ref = &c;
     const Eigen::MatrixXd& F = floquet.analysis.logarithm.A;

@@ -13,9 +13,11 @@
 // Per method (series one-sided, exact) and operating point: eigenvalues lambda_j of A, their
 // multipliers exp(lambda_j T), matched to mu_i by minimum cost in multiplier space
 // (periodic/core/floquet.h matchModes), and A beside A_floquet entry by entry.
-// Orders: 1, 2 and 3. Order 1 for every method; orders 2 and 3 for the series method only
-// (averaging/adapter/higher_order_hover.h: the higher orders of the exact pullback are not
-// built), at the same U and operating point, A = D(Lambda_1 + .. + Lambda_k).
+// Orders: 1, 2 and 3 for every method, at the same U and operating point, A = D(Lambda_1 + .. +
+// Lambda_k) (averaging/adapter/higher_order_hover.h; the exact method's higher orders are the
+// exact pullback of the branch fields). Where a method refuses a point (the exact higher orders
+// need the switching velocities on their surfaces; the orbit's t = 0 state may have a flap rate)
+// the comparison carries the reason in not_available and no matrices.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,8 +37,9 @@ struct AveragedComparison {
   Eigen::VectorXcd eigenvalues;
   Eigen::VectorXd eigenvalue_errors;
   std::vector<periodic::ModeMatch> matches;
-  double max_distance = 0;  ///< max |mu - exp(lambda T)| over the matched pairs
-  std::string verdict;      ///< of the averaged Jacobian
+  double max_distance = 0;    ///< max |mu - exp(lambda T)| over the matched pairs
+  std::string verdict;        ///< of the averaged Jacobian
+  std::string not_available;  ///< non-empty: why this comparison has no result
 };
 
 /// The averaging orders compared (see the file comment).

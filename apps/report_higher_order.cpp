@@ -8,10 +8,11 @@
 namespace flapbody::app::report {
 
 nlohmann::json calcHigherOrderSection(const FlapModel& model, const std::string& path, int order,
+                                      averaging::AveragingMethod method,
                                       const std::vector<std::string>& at, double* seconds) {
   const auto t0 = std::chrono::steady_clock::now();
   averaging::HigherOrderSettings hs;
-  hs.averaging.method = averaging::AveragingMethod::Series;
+  hs.averaging.method = method;
   hs.averaging.at = at;
   hs.order = order;
   hs.operating_point = averaging::OperatingPointChoice::Paper;

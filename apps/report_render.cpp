@@ -14,6 +14,13 @@ const std::vector<std::string>& reportFigureNames() {
 
 namespace {
 
+// The higher-order sections of report.json: key and label.
+const std::vector<std::pair<std::string, std::string>> kHigherOrderSections = {
+    {"second_order", "Second order, series (one-sided)"},
+    {"third_order", "Third order, series (one-sided)"},
+    {"second_order_exact", "Second order, exact pullback of the branch fields"},
+    {"third_order_exact", "Third order, exact pullback of the branch fields"}};
+
 using nlohmann::json;
 
 std::string num(const json& v, int digits = 6) {
@@ -117,13 +124,12 @@ void trimSection(Document& d, const json& t) {
                             : "not trimmed: evaluated at the exact trim U",
                     trimmed ? w : "-", eps});
   }
-  for (const char* key : {"second_order", "third_order"}) {
+  for (const auto& [key, label] : kHigherOrderSections) {
     if (!t.contains(key)) continue;
     const json& v = t[key];
     std::string eps;
     for (const auto& e : v["epsilon"]) eps += (eps.empty() ? "" : ", ") + num(e, 4);
-    rows.push_back({std::string(key) + ", series one-sided (U from the " +
-                        v["balance_row"].get<std::string>() + " row)",
+    rows.push_back({label + " (U from the " + v["balance_row"].get<std::string>() + " row)",
                     num(v["U_trim"]), num(v["U_trim_total"]),
                     num(v["U_trim_relative_to_eq19"].get<double>() * 100, 4), "-", "-", eps});
   }
@@ -173,14 +179,17 @@ void stabilitySection(Document& d, const json& s) {
 }
 
 void higherOrderSection(Document& d, const json& s) {
-  for (const char* key : {"second_order", "third_order"}) {
+  for (const auto& [key, label] : kHigherOrderSections) {
     if (!s.contains(key)) continue;
     const json& v = s[key];
-    d.heading(3, std::string(key == std::string("second_order") ? "Second" : "Third") +
-                     " order, series (one-sided), the paper's operating point");
+    d.heading(3, label + ", the paper's operating point");
+    const std::string balance =
+        v.contains("U_first_order_balance")
+            ? "; order-1 balance of the same branch fields: " + num(v["U_first_order_balance"])
+            : "";
     d.paragraph("U = " + num(v["U_trim"]) + " N m per wing from the " +
                 v["balance_row"].get<std::string>() +
-                " row (first order: " + num(v["U_trim_first_order"]) +
+                " row (first order: " + num(v["U_trim_first_order"]) + balance +
                 "). Magnus condition int ||A(t)|| dt = " + num(v["magnus_condition"], 4) +
                 (v["magnus_condition"].get<double>() < M_PI ? " < pi (the series converges)."
                                                             : " >= pi: the averaging series is "

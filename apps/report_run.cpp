@@ -157,52 +157,62 @@ ReportData calcReport(const ReportOptions& o,
                                   {"multipliers", r["multipliers"]}});
   const MethodAnalysis& exact = op.get("exact");
 
-  // ---- second- and third-order averaging (series, one-sided; the paper's point) ----
+  // ---- second- and third-order averaging (series one-sided, exact; the paper's point) ----
   nlohmann::json magnus = nlohmann::json::object();
-  for (int order : {2, 3}) {
-    const std::string key = order == 2 ? "second_order" : "third_order";
-    tell(key + " averaging (series, one-sided)");
-    try {
-      double sec = 0;
-      const nlohmann::json h = calcHigherOrderSection(model, o.model, order, o.at, &sec);
-      j["trim"][key] = {{"U_trim", h["U_trim"]},
-                        {"U_trim_total", h["U_trim_total"]},
-                        {"U_trim_first_order", h["U_trim_first_order"]},
-                        {"U_trim_relative_to_first_order", h["U_trim_relative_to_first_order"]},
-                        {"U_trim_relative_to_eq19", h["U_trim_relative_to_eq19"]},
-                        {"balance_row", h.value("balance_row", "")},
-                        {"residual", h["residual"]},
-                        {"epsilon", h["epsilon"]}};
-      j["stability"][key] = h;
-      timings[key] = sec;
-      magnus[key] = h["magnus_condition"];
-      nlohmann::json r;
-      r["method"] = key;
-      r["label"] = std::string(order == 2 ? "second" : "third") + " order, series (one-sided)";
-      r["order"] = order;
-      r["U_trim"] = h["U_trim"];
-      r["U_trim_relative_to_eq19"] = h["U_trim_relative_to_eq19"];
-      if (h.contains("A_symmetric")) {
-        r["A63"] = h["A_symmetric"][5][2];
-        r["A63_error"] = h["A_symmetric_error"][5][2];
-        r["A66"] = h["A_symmetric"][5][5];
-        r["A66_error"] = h["A_symmetric_error"][5][5];
-        r["eigenvalues_symmetric"] = h["eigenvalues_symmetric"];
-        r["multipliers_symmetric"] = multipliers(h["eigenvalues_symmetric"], T);
+  for (const auto method : {averaging::AveragingMethod::Series, averaging::AveragingMethod::Exact})
+    for (int order : {2, 3}) {
+      const bool exact_method = method == averaging::AveragingMethod::Exact;
+      const std::string key =
+          std::string(order == 2 ? "second_order" : "third_order") + (exact_method ? "_exact" : "");
+      const std::string method_label =
+          exact_method ? "exact pullback of the branch fields" : "series (one-sided)";
+      tell(key + " averaging (" + method_label + ")");
+      try {
+        double sec = 0;
+        const nlohmann::json h = calcHigherOrderSection(model, o.model, order, method, o.at, &sec);
+        j["trim"][key] = {{"U_trim", h["U_trim"]},
+                          {"U_trim_total", h["U_trim_total"]},
+                          {"U_trim_first_order", h["U_trim_first_order"]},
+                          {"U_trim_relative_to_first_order", h["U_trim_relative_to_first_order"]},
+                          {"U_trim_relative_to_eq19", h["U_trim_relative_to_eq19"]},
+                          {"balance_row", h.value("balance_row", "")},
+                          {"residual", h["residual"]},
+                          {"epsilon", h["epsilon"]}};
+        if (h.contains("U_first_order_balance")) {
+          j["trim"][key]["U_first_order_balance"] = h["U_first_order_balance"];
+          j["trim"][key]["U_trim_relative_to_first_order_balance"] =
+              h["U_trim_relative_to_first_order_balance"];
+        }
+        j["stability"][key] = h;
+        timings[key] = sec;
+        magnus[key] = h["magnus_condition"];
+        nlohmann::json r;
+        r["method"] = key;
+        r["label"] = std::string(order == 2 ? "second" : "third") + " order, " + method_label;
+        r["order"] = order;
+        r["U_trim"] = h["U_trim"];
+        r["U_trim_relative_to_eq19"] = h["U_trim_relative_to_eq19"];
+        if (h.contains("A_symmetric")) {
+          r["A63"] = h["A_symmetric"][5][2];
+          r["A63_error"] = h["A_symmetric_error"][5][2];
+          r["A66"] = h["A_symmetric"][5][5];
+          r["A66_error"] = h["A_symmetric_error"][5][5];
+          r["eigenvalues_symmetric"] = h["eigenvalues_symmetric"];
+          r["multipliers_symmetric"] = multipliers(h["eigenvalues_symmetric"], T);
+        }
+        r["eigenvalues"] = h["eigenvalues"];
+        r["multipliers"] = multipliers(h["eigenvalues"], T);
+        r["verdict"] = h["verdict"];
+        r["seconds"] = sec;
+        j["comparison"]["rows"].push_back(r);
+        fig["eigenvalues"].push_back({{"method", key},
+                                      {"label", r["label"]},
+                                      {"eigenvalues", r["eigenvalues"]},
+                                      {"multipliers", r["multipliers"]}});
+      } catch (const std::exception& e) {
+        j["not_available"].push_back({{"section", key + " averaging"}, {"reason", e.what()}});
       }
-      r["eigenvalues"] = h["eigenvalues"];
-      r["multipliers"] = multipliers(h["eigenvalues"], T);
-      r["verdict"] = h["verdict"];
-      r["seconds"] = sec;
-      j["comparison"]["rows"].push_back(r);
-      fig["eigenvalues"].push_back({{"method", key},
-                                    {"label", r["label"]},
-                                    {"eigenvalues", r["eigenvalues"]},
-                                    {"multipliers", r["multipliers"]}});
-    } catch (const std::exception& e) {
-      j["not_available"].push_back({{"section", key + " averaging"}, {"reason", e.what()}});
     }
-  }
 
   // ---- periodic orbit and Floquet analysis ----
   tell("periodic orbit and Floquet analysis");

@@ -35,6 +35,8 @@ STYLE = {
     "exact": dict(color="tab:red", marker="o", linestyle="--"),
     "second_order": dict(color="tab:green", marker="s", linestyle=":"),
     "third_order": dict(color="tab:olive", marker="D", linestyle=":"),
+    "second_order_exact": dict(color="tab:brown", marker="^", linestyle=":"),
+    "third_order_exact": dict(color="tab:pink", marker="P", linestyle=":"),
     "floquet": dict(color="black", marker="x", linestyle="-."),
 }
 

@@ -442,6 +442,20 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
                                       "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
   static const int kOrder[terms] = {1, 2, 3, 3};
 
+  // A crossing away from s = 0 (a switching velocity off its surface) has an instant that moves
+  // with the positions: refused before any work (the same check as after the jets, below).
+  {
+    SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
+    const auto range = calcPrimitiveRange(input, options_.flow.samples_per_harmonic);
+    for (double level : flow.calcCrossingLevels(range.first, range.second))
+      if (level != 0)
+        throw std::invalid_argument(
+            "exact higher-order averaging: the flow crosses a switching surface at s = " +
+            std::to_string(level) +
+            " (a switching velocity is off its surface), so the crossing instants move with the "
+            "positions; use an operating point on the switching surfaces (flap rates 0) or the "
+            "series method");
+  }
   // Jets at x (degree order + 1: Jacobians of every term), main and check fit.
   std::vector<Eigen::VectorXd> value[2];
   std::vector<Eigen::MatrixXd> jac[2];
