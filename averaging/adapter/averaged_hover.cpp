@@ -1,6 +1,7 @@
 #include "averaging/adapter/averaged_hover.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "plugin/hover_figures.h"
@@ -152,6 +153,38 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   return out;
 }
 
+namespace {
+
+// The exact method's two terms: the mean of Z_0 along the flow (its Jacobian by the tableau) and
+// the pullback correction, which is by definition Lambda_1 minus that mean
+// (exact_pullback.h: pullback_correction = average - mean_drift_along_flow), so its Jacobian is
+// A minus the first, error A_error + the first's error + rounding. Its own tableau cost about 4k
+// system evaluations more (the flap-angle columns ran all 10 rows) for the same quantity.
+TermJacobians calcExactTermJacobians(const FirstOrderAveraging& avg, const Eigen::VectorXd& x,
+                                     const MatrixEstimate& a, const DerivativeOptions& options) {
+  TermJacobians out = calcTermJacobians({{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)}},
+                                        x, options);
+  const MatrixEstimate mean = out.jacobians.front();  // a copy: jacobians grows below
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  MatrixEstimate correction;
+  correction.value = a.value - mean.value;
+  correction.error = a.error + mean.error + 2 * kEps * (a.value.cwiseAbs() + mean.value.cwiseAbs());
+  out.names.push_back("pullback correction");
+  out.jacobians.push_back(correction);
+  out.total.value = mean.value + correction.value;
+  out.total.error = mean.error + correction.error +
+                    3 * kEps * (mean.value.cwiseAbs() + correction.value.cwiseAbs());
+  out.total.field_evaluations = mean.field_evaluations + a.field_evaluations;
+  out.total.low_order_entries = mean.low_order_entries + a.low_order_entries;
+  out.total.nonquadratic_entries = mean.nonquadratic_entries + a.nonquadratic_entries;
+  out.dominant_term = (correction.value.cwiseAbs().array() > mean.value.cwiseAbs().array())
+                          .cast<int>()
+                          .matrix();
+  return out;
+}
+
+}  // namespace
+
 AveragedStability calcAveragedStability(const FlapModel& model, const AveragingSettings& settings) {
   AveragedStability out;
   out.trim = calcAveragedTrim(model, settings);
@@ -171,19 +204,21 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
     // tableau (numerical_derivative.h). The even tableau converged there only like O(h) and ran
     // all 10 rows (estimates 1e-2); the all-powers one stops after 7-8 rows at 1e-8 relative.
     for (int k : sys.switch_u) so.derivative.surface_coordinates.push_back(sys.nq + k);
+    // A column along which Lambda_1 is bitwise constant at the first 4 points (two step sizes)
+    // is exactly zero: the heave position, on which nothing depends (detected, not declared).
+    so.derivative.richardson.constant_stop_levels = 2;
   }
   out.stability = analyzeStability(avg.makeField(), x, so);
 
-  std::vector<StabilityTerm> terms;
   if (out.trim.options.method == AveragingMethod::Series) {
-    terms = {{"A_d (drift Z_0)", 1.0, avg.makeTermField(0)},
-             {"single bracket <s>[Y,Z_0]", 1.0, avg.makeTermField(1)},
-             {"A_c (<s^2/2>[Y,[Y,Z_0]])", 1.0, avg.makeTermField(2)}};
+    const std::vector<StabilityTerm> terms = {
+        {"A_d (drift Z_0)", 1.0, avg.makeTermField(0)},
+        {"single bracket <s>[Y,Z_0]", 1.0, avg.makeTermField(1)},
+        {"A_c (<s^2/2>[Y,[Y,Z_0]])", 1.0, avg.makeTermField(2)}};
+    out.terms = calcTermJacobians(terms, x, so.derivative);
   } else {
-    terms = {{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)},
-             {"pullback correction", 1.0, avg.makeTermField(1)}};
+    out.terms = calcExactTermJacobians(avg, x, out.stability.jacobian, so.derivative);
   }
-  out.terms = calcTermJacobians(terms, x, so.derivative);
 
   // The paper's symmetric coordinates for a two-wing model with heave and pitch.
   const std::vector<int> wings = getSwitchWings(model);

@@ -108,6 +108,8 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
   // smaller steps and larger floors, so they cannot improve on it by much.
   std::vector<bool> best_at_floor;
   std::vector<Eigen::ArrayXd> best_after_row;  // running_best after each row (stagnation stop)
+  Eigen::ArrayXd first_value;                   // g(h_0) (constant stop)
+  std::vector<bool> constant;                   // every g(+-h_i) so far bitwise == g(h_0)
   const bool stagnation_stop =
       o.expansion == RichardsonExpansion::AllPowers && o.stagnation_rows > 0;
   double h = initial_step;
@@ -122,6 +124,16 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
     }
     if (plus.value.size() != n || minus.value.size() != n) {
       throw std::invalid_argument("calcRichardsonDerivative: path value changed size");
+    }
+    if (o.constant_stop_levels > 0) {
+      if (i == 0) {
+        first_value = plus.value.array();
+        constant.assign(static_cast<size_t>(n), true);
+      }
+      for (Eigen::Index k = 0; k < n; ++k) {
+        constant[k] = constant[k] && plus.value(k) == first_value(k) &&
+                      minus.value(k) == first_value(k);
+      }
     }
     const Eigen::ArrayXd a0 = (plus.value - minus.value).array() / (2 * h);
     const Eigen::ArrayXd noise =
@@ -160,7 +172,8 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
     }
 
     best_after_row.push_back(running_best);
-    if (i >= 1 && i + 1 >= o.min_levels) {
+    const bool constant_check = o.constant_stop_levels > 0 && i + 1 >= o.constant_stop_levels;
+    if (i >= 1 && (i + 1 >= o.min_levels || constant_check)) {
       // Ridders stops when the highest order gets worse; that only means rounding when
       // rounding can explain it. Otherwise (a kink inside the steps) smaller steps may help.
       const Eigen::ArrayXd diagonal = (t.entries[i][i] - t.entries[i - 1][i - 1]).abs();
@@ -176,7 +189,12 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
         const bool stagnated =
             stagnation_stop && i >= o.stagnation_rows &&
             running_best(k) > o.stagnation_factor * best_after_row[i - o.stagnation_rows](k);
-        all_done = all_done && (diverging || converged || stagnated);
+        const bool is_constant = constant_check && constant[k];
+        if (i + 1 < o.min_levels) {
+          all_done = all_done && is_constant;  // before min_levels only the constant stop
+        } else {
+          all_done = all_done && (diverging || converged || stagnated || is_constant);
+        }
       }
       if (all_done) break;
     }

@@ -99,6 +99,12 @@ struct RichardsonOptions {
   /// rows only raise the floor. 0 rows: off.
   int stagnation_rows = 2;
   double stagnation_factor = 0.5;
+  /// > 0: a component whose path values g(+-h_i) of the first constant_stop_levels rows are all
+  /// bitwise equal is done after those rows, with derivative exactly 0 (the field does not
+  /// depend on the direction there, e.g. a cyclic coordinate: detected from the field's values
+  /// at 2 * constant_stop_levels points over that many step sizes, not declared). 0: off (such a
+  /// component then stops at the floor after min_levels rows).
+  int constant_stop_levels = 0;
   /// false (default): the target at a kink is the mean of the one-sided derivatives (the
   /// convention on the switching surface). true: one more path evaluation, g(0), gives the
   /// one-sided gap |g(h) - 2 g(0) + g(-h)| / h of every row; where it does not fall like h over

@@ -3,7 +3,9 @@
 // surface_coordinates, numerical_derivative.h): on paths that are smooth on each side of 0 but
 // not across, with known one-sided derivatives D+ and D-, the result is their mean (the
 // convention on a switching surface, ANALYSIS.md) with an error estimate that bounds the true
-// error, in fewer rows than the even tableau, whose O(h) convergence runs every row.
+// error, in fewer rows than the even tableau, whose O(h) convergence runs every row. Also the
+// constant stop (RichardsonOptions::constant_stop_levels): a component that does not change
+// along the path is detected from its values and stops early with derivative 0.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,4 +105,28 @@ TEST(SurfaceCoordinates, JacobianOnTheSurfaceIsTheMeanOfOneSidedDerivatives) {
   fa::DerivativeOptions bad;
   bad.surface_coordinates = {2};
   EXPECT_THROW(fa::calcJacobian(field, on_surface, bad), std::invalid_argument);
+}
+
+TEST(RichardsonConstantStop, ConstantComponentsStopEarlyOthersDoNot) {
+  const fa::Path flat = [](double) {
+    return fa::FieldValue{Eigen::Vector2d(2.0, -0.5), Eigen::Vector2d::Zero()};
+  };
+  fa::RichardsonOptions o;
+  o.constant_stop_levels = 2;
+  const fa::VectorEstimate r = fa::calcRichardsonDerivative(flat, 0.1, 0.0, o);
+  EXPECT_EQ(r.value, Eigen::Vector2d::Zero());
+  EXPECT_EQ(r.field_evaluations, 2 * o.constant_stop_levels);
+  // Off: the floor stop after min_levels rows, the same result.
+  const fa::VectorEstimate off = fa::calcRichardsonDerivative(flat, 0.1, 0.0, {});
+  EXPECT_EQ(off.value, r.value);
+  EXPECT_EQ(off.field_evaluations, 2 * fa::RichardsonOptions().min_levels);
+  // One component that changes (only beyond the first step) keeps the tableau going: the
+  // constant one alone does not stop it, and the changing one gets its derivative.
+  const fa::Path mixed = [](double t) {
+    return fa::FieldValue{Eigen::Vector2d(2.0, std::sin(t)), Eigen::Vector2d::Zero()};
+  };
+  const fa::VectorEstimate m = fa::calcRichardsonDerivative(mixed, 0.1, 0.0, o);
+  EXPECT_EQ(m.value(0), 0.0);
+  EXPECT_LE(std::abs(m.value(1) - 1.0), m.error(1));
+  EXPECT_GE(m.field_evaluations, 2 * o.min_levels);
 }
