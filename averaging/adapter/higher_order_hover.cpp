@@ -159,26 +159,29 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     out.balance_row = sys.names[row];
     constexpr int kMaxNewton = 30;
     const double tolerance = 1e-12 * rs[row];
-    // U from the balance row of Lambda_1 + .. + Lambda_k (Newton, central-difference slope).
+    // U from the balance row of Lambda_1 + .. + Lambda_k: secant iteration from U_1 and
+    // U_1 (1 + 1e-3) (one evaluation per step; the row is a low-degree polynomial in U).
     auto balance = [&](int k, int& iterations) {
-      double U = first.U;
-      bool converged = false;
+      double U0 = first.U, U1 = first.U * (1 + 1e-3);
+      double r0 = row_value(U0, k)[row], r1 = row_value(U1, k)[row];
+      bool converged = std::abs(r0) <= tolerance;
+      if (converged) U1 = U0, r1 = r0;
       iterations = 0;
-      Eigen::VectorXd value = row_value(U, k);
       for (; iterations < kMaxNewton && !converged; ++iterations) {
-        const double h = 1e-5 * U;
-        const double slope = (row_value(U + h, k)[row] - row_value(U - h, k)[row]) / (2 * h);
-        if (!(std::abs(slope) > 0)) break;
-        U -= value[row] / slope;
-        value = row_value(U, k);
-        converged = std::abs(value[row]) <= tolerance;
+        if (!(std::abs(r1 - r0) > 0)) break;
+        const double U2 = U1 - r1 * (U1 - U0) / (r1 - r0);
+        U0 = U1;
+        r0 = r1;
+        U1 = U2;
+        r1 = row_value(U1, k)[row];
+        converged = std::abs(r1) <= tolerance;
       }
-      if (!converged || !(U > 0))
+      if (!converged || !(U1 > 0))
         throw std::runtime_error("order-" + std::to_string(k) +
                                  " balance: U did not converge from the " + out.balance_row +
-                                 " row (last U = " + formatNumber(U) + ", residual " +
-                                 formatNumber(value[row]) + ")");
-      return U;
+                                 " row (last U = " + formatNumber(U1) + ", residual " +
+                                 formatNumber(r1) + ")");
+      return U1;
     };
     int iterations = 0;
     const double U = balance(order, iterations);

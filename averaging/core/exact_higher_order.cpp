@@ -302,7 +302,7 @@ JetField ExactHigherOrderAveraging::calcPullbackJet(int degree, const Eigen::Vec
 
 ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
     const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree, bool check_fit,
-    bool with_magnus) {
+    bool with_magnus, bool with_coarse) {
   if (x.size() != sys_.size())
     throw std::invalid_argument("ExactHigherOrderAveraging: state of a wrong size");
   const JetSpace& space = getJetSpace(degree);
@@ -350,7 +350,7 @@ ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
             accumulate(f, fe.weight, calcFlowJet(w, fe, s));
           F.push_back(std::move(f));
         }
-        for (int r = 0; r < 2; ++r) {
+        for (int r = 0; r < (with_coarse ? 2 : 1); ++r) {
           const InterpolatoryRule& rule = r == 0 ? fine : coarse;
           const int stride = r == 0 ? 1 : 2;
           const int count = static_cast<int>(rule.nodes.size());
@@ -378,7 +378,7 @@ ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
       }
     }
     out.magnus = std::max(out.magnus, magnus);
-    for (int r = 0; r < 2; ++r) {
+    for (int r = 0; r < (with_coarse ? 2 : 1); ++r) {
       std::vector<JetField> lam(terms, makeZeroJetField(space));
       lam[0] = addScaled(makeZeroJetField(space), 1.0 / T, I[r][0]);
       if (order >= 2) lam[1] = addScaled(makeZeroJetField(space), 1.0 / (2 * T), I[r][1]);
@@ -399,11 +399,14 @@ Eigen::VectorXd ExactHigherOrderAveraging::calcStackedValue(const Eigen::VectorX
                                                             bool check_fit,
                                                             Eigen::VectorXd* quadrature_error) {
   const int n = sys_.size();
-  const Averages a = calcAverages(x, input, order, order, check_fit, false);
+  // The coarse rule only where its estimate is used (the check fit enters as a difference).
+  const Averages a =
+      calcAverages(x, input, order, order, check_fit, false, quadrature_error != nullptr);
   Eigen::VectorXd v(4 * n), e(4 * n);
   for (int k = 0; k < 4; ++k) {
     v.segment(k * n, n) = getJetValue(a.fine[k]);
-    e.segment(k * n, n) = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
+    if (quadrature_error)
+      e.segment(k * n, n) = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
   }
   if (quadrature_error) *quadrature_error = e;
   return v;
@@ -419,8 +422,9 @@ FieldValue ExactHigherOrderAveraging::calcValue(const Eigen::VectorXd& x,
     for (int k = 0; k < 4; ++k) v += stacked.segment(k * n, n);
     return v;
   };
-  Eigen::VectorXd qe;
-  const Eigen::VectorXd main = calcStackedValue(x, input, order, false, &qe);
+  // Without the error (a Newton iteration's values) the coarse rule is skipped too.
+  Eigen::VectorXd qe = Eigen::VectorXd::Zero(4 * n);
+  const Eigen::VectorXd main = calcStackedValue(x, input, order, false, with_error ? &qe : nullptr);
   FieldValue out;
   out.value = total(main);
   out.error = total(qe);
@@ -465,7 +469,7 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
   HigherOrderAnalysis out;
   out.order = order;
   for (int check = 0; check < 2; ++check) {
-    const Averages a = calcAverages(x, input, order, order + 1, check == 1, true);
+    const Averages a = calcAverages(x, input, order, order + 1, check == 1, check == 0, check == 0);
     for (int k = 0; k < terms; ++k) {
       value[check].push_back(getJetValue(a.fine[k]));
       jac[check].push_back(getJetJacobian(a.fine[k]));

@@ -92,8 +92,8 @@ class ExactHigherOrderAveraging {
   ExactHigherOrderAveraging(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x_fit,
                             const ExactHigherOrderOptions& options = {});
 
-  /// (Lambda_1 + .. + Lambda_order)(x) (dimension n) for the input, with the error estimate
-  /// (quadrature, and with with_error the check fit).
+  /// (Lambda_1 + .. + Lambda_order)(x) (dimension n) for the input; with_error: the error
+  /// estimate (quadrature and check fit; otherwise error = 0).
   FieldValue calcValue(const Eigen::VectorXd& x, const PeriodicInput& input, int order,
                        bool with_error = true);
   /// Every Lambda_k, its Jacobian, the terms (Lambda_1, Lambda_2, the two parts of Lambda_3) and
@@ -123,7 +123,7 @@ class ExactHigherOrderAveraging {
   MechanicalPullbackSystem makeFittedPullbackSystem();
   JetField calcFlowJet(Workspace& w, const FlowEvaluation& flow, double s);
   Averages calcAverages(const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree,
-                        bool check_fit, bool with_magnus);
+                        bool check_fit, bool with_magnus, bool with_coarse);
   Eigen::VectorXd calcStackedValue(const Eigen::VectorXd& x, const PeriodicInput& input, int order,
                                    bool check_fit, Eigen::VectorXd* quadrature_error);
 
