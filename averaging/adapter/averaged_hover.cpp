@@ -162,8 +162,8 @@ namespace {
 // system evaluations more (the flap-angle columns ran all 10 rows) for the same quantity.
 TermJacobians calcExactTermJacobians(const FirstOrderAveraging& avg, const Eigen::VectorXd& x,
                                      const MatrixEstimate& a, const DerivativeOptions& options) {
-  TermJacobians out = calcTermJacobians({{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)}},
-                                        x, options);
+  TermJacobians out =
+      calcTermJacobians({{"mean of Z_0 along the flow", 1.0, avg.makeTermField(0)}}, x, options);
   const MatrixEstimate mean = out.jacobians.front();  // a copy: jacobians grows below
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   MatrixEstimate correction;
@@ -177,9 +177,8 @@ TermJacobians calcExactTermJacobians(const FirstOrderAveraging& avg, const Eigen
   out.total.field_evaluations = mean.field_evaluations + a.field_evaluations;
   out.total.low_order_entries = mean.low_order_entries + a.low_order_entries;
   out.total.nonquadratic_entries = mean.nonquadratic_entries + a.nonquadratic_entries;
-  out.dominant_term = (correction.value.cwiseAbs().array() > mean.value.cwiseAbs().array())
-                          .cast<int>()
-                          .matrix();
+  out.dominant_term =
+      (correction.value.cwiseAbs().array() > mean.value.cwiseAbs().array()).cast<int>().matrix();
   return out;
 }
 

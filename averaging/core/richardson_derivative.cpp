@@ -108,8 +108,8 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
   // smaller steps and larger floors, so they cannot improve on it by much.
   std::vector<bool> best_at_floor;
   std::vector<Eigen::ArrayXd> best_after_row;  // running_best after each row (stagnation stop)
-  Eigen::ArrayXd first_value;                   // g(h_0) (constant stop)
-  std::vector<bool> constant;                   // every g(+-h_i) so far bitwise == g(h_0)
+  Eigen::ArrayXd first_value;                  // g(h_0) (constant stop)
+  std::vector<bool> constant;                  // every g(+-h_i) so far bitwise == g(h_0)
   const bool stagnation_stop =
       o.expansion == RichardsonExpansion::AllPowers && o.stagnation_rows > 0;
   double h = initial_step;
@@ -131,8 +131,8 @@ Tableau buildTableau(const Path& path, double initial_step, double step_noise,
         constant.assign(static_cast<size_t>(n), true);
       }
       for (Eigen::Index k = 0; k < n; ++k) {
-        constant[k] = constant[k] && plus.value(k) == first_value(k) &&
-                      minus.value(k) == first_value(k);
+        constant[k] =
+            constant[k] && plus.value(k) == first_value(k) && minus.value(k) == first_value(k);
       }
     }
     const Eigen::ArrayXd a0 = (plus.value - minus.value).array() / (2 * h);

@@ -285,8 +285,8 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
     r.stop_reason = "converged";
   }
   const bool broyden = o.jacobian_update == TrimJacobianUpdate::Broyden;
-  Eigen::MatrixXd js;            // the scaled Jacobian of the next step
-  bool need_jacobian = true;     // js must be a fresh numerical Jacobian at current.y
+  Eigen::MatrixXd js;         // the scaled Jacobian of the next step
+  bool need_jacobian = true;  // js must be a fresh numerical Jacobian at current.y
   while (r.stop_reason.empty()) {
     if (r.iterations >= o.max_iterations) {
       r.stop_reason = "max_iterations";
