@@ -69,7 +69,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
       << " N m per wing (first order: " << h.first_order_trim.U << ", eq. 19: " << h.trim.U_eq19
       << "), epsilon =";
   for (double e : h.trim.epsilon) out << " " << e;
-  out << " rad\n";
+  out << (h.trim.epsilon.empty() ? " - (no switching joint)\n" : " rad\n");
   if (!h.balance_row.empty())
     out << "U from the " << h.balance_row << " row; residual of the other rows (scaled) "
         << h.trim.trim.residual_norm << "\n";
@@ -150,7 +150,7 @@ void run(const StabilityCli& o) {
   out << (a.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << a.trim.U
       << " N m per wing (eq. 19: " << a.trim.U_eq19 << "), epsilon =";
   for (double e : a.trim.epsilon) out << " " << e;
-  out << " rad\nA = D Lambda_1:\n";
+  out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\nA = D Lambda_1:\n";
   printMatrix(out, st.jacobian.value, a.trim.state_names);
   out << "max |A_error| = " << st.jacobian.error.maxCoeff() << "\neigenvalues:\n";
   for (const auto& m : st.modes)

@@ -243,28 +243,34 @@ TEST(ExactHigherOrder, SeriesAndExactAgreeOnSmoothQuadraticFieldAtOrdersOneToThr
         .eval();
   };
   sys.scale = Eigen::VectorXd::Ones(2);
-  const fa::PeriodicInput input = fa::PeriodicInput::makeCosine(30.0, 12.0);
   const Eigen::Vector2d x(0.4, 0.3);
   fa::HigherOrderSeriesAveraging series(sys, x, {});
   fa::ExactHigherOrderAveraging exact(sys, x);
-  for (int order = 1; order <= 3; ++order) {
-    const fa::HigherOrderAnalysis s = series.analyze(x, input, order);
-    const fa::HigherOrderAnalysis e = exact.analyze(x, input, order);
-    for (int k = 0; k < order; ++k) {
-      std::cout << "order " << order << " Lambda_" << k + 1 << ": series "
-                << s.lambda[k].value.transpose() << ", exact " << e.lambda[k].value.transpose()
-                << " +- " << e.lambda[k].error.maxCoeff() << "\n";
-      const double size = std::max(e.lambda[0].value.cwiseAbs().maxCoeff(), 1.0);
-      EXPECT_LT((s.lambda[k].value - e.lambda[k].value).cwiseAbs().maxCoeff(),
-                kSameFitTolerance * size)
-          << "order " << order << " Lambda_" << k + 1;
-      EXPECT_LT((s.jacobian[k].value - e.jacobian[k].value).cwiseAbs().maxCoeff(),
-                kSameFitTolerance * std::max(e.jacobian[0].value.cwiseAbs().maxCoeff(), 1.0))
-          << "order " << order << " A_" << k + 1 << "\nseries\n"
-          << s.jacobian[k].value << "\nexact\n"
-          << e.jacobian[k].value;
+  // The cosine input of eq. 7, and a general one (a bias, two harmonics with sine terms: s(t)
+  // has no mirror symmetry and a nonzero mean of its raw primitive).
+  const fa::PeriodicInput cosine = fa::PeriodicInput::makeCosine(30.0, 12.0);
+  const fa::PeriodicInput general(12.0, 0.4, Eigen::Vector2d(20.0, 6.0),
+                                  Eigen::Vector2d(9.0, -4.0));
+  for (const fa::PeriodicInput* in : {&cosine, &general})
+    for (int order = 1; order <= 3; ++order) {
+      const fa::PeriodicInput& input = *in;
+      const fa::HigherOrderAnalysis s = series.analyze(x, input, order);
+      const fa::HigherOrderAnalysis e = exact.analyze(x, input, order);
+      for (int k = 0; k < order; ++k) {
+        std::cout << "order " << order << " Lambda_" << k + 1 << ": series "
+                  << s.lambda[k].value.transpose() << ", exact " << e.lambda[k].value.transpose()
+                  << " +- " << e.lambda[k].error.maxCoeff() << "\n";
+        const double size = std::max(e.lambda[0].value.cwiseAbs().maxCoeff(), 1.0);
+        EXPECT_LT((s.lambda[k].value - e.lambda[k].value).cwiseAbs().maxCoeff(),
+                  kSameFitTolerance * size)
+            << "order " << order << " Lambda_" << k + 1;
+        EXPECT_LT((s.jacobian[k].value - e.jacobian[k].value).cwiseAbs().maxCoeff(),
+                  kSameFitTolerance * std::max(e.jacobian[0].value.cwiseAbs().maxCoeff(), 1.0))
+            << "order " << order << " A_" << k + 1 << "\nseries\n"
+            << s.jacobian[k].value << "\nexact\n"
+            << e.jacobian[k].value;
+      }
     }
-  }
 }
 
 TEST(ExactHigherOrder, TwoWingsAtHoverKeepMirrorSymmetryAndJetColumnsMatchDifferences) {
