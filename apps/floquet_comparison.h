@@ -15,9 +15,9 @@
 // (periodic/core/floquet.h matchModes), and A beside A_floquet entry by entry.
 // Orders: 1, 2 and 3 for every method, at the same U and operating point, A = D(Lambda_1 + .. +
 // Lambda_k) (averaging/adapter/higher_order_hover.h; the exact method's higher orders are the
-// exact pullback of the branch fields). Where a method refuses a point (the exact higher orders
-// need the switching velocities on their surfaces; the orbit's t = 0 state may have a flap rate)
-// the comparison carries the reason in not_available and no matrices.
+// exact pullback of the branch fields). Where a method refuses a point (std::invalid_argument
+// from the higher-order analysis) the comparison carries the reason in not_available and no
+// matrices.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 namespace flapbody::averaging {
 
@@ -93,6 +94,7 @@ BranchJetModel BranchJetModel::fit(const SwitchedMechanicalSystem& sys,
   m.scale_ = sys.scale.size() == n ? sys.scale : Eigen::VectorXd::Ones(n).eval();
   m.fit_degree_ = options.fit_degree;
   m.check_degree_ = options.check_degree;
+  m.radius_ = options.radius;
   const Eigen::VectorXd q0 = x_star.head(nq), u0 = x_star.tail(nu);
   const Eigen::VectorXd hu = options.velocity_step * m.scale_.tail(nu);
   const Eigen::VectorXd box = options.radius * m.scale_.head(nq);
@@ -289,7 +291,23 @@ JetField BranchJetModel::makeJet(const JetSpace& space, const Eigen::VectorXd& x
 
 BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& space,
                                                                 bool check_fit) const {
+  return makeQuadraticJets(space, check_fit, x_star_.head(nq_));
+}
+
+BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& space,
+                                                                bool check_fit,
+                                                                const Eigen::VectorXd& q) const {
   const int n = nq_ + nu_;
+  if (q.size() != nq_) throw std::invalid_argument("BranchJetModel: q of a wrong size");
+  const Eigen::VectorXd h = q - x_star_.head(nq_);
+  bool centred = true;
+  for (int k = 0; k < nq_; ++k) {
+    if (h[k] != 0) centred = false;
+    if (std::abs(h[k]) > radius_ * scale_[k] * (1 + 1e-12))
+      throw std::invalid_argument("BranchJetModel: q outside the fitted box (position " +
+                                  std::to_string(k) + " moved by " + std::to_string(h[k]) +
+                                  ", box half-width " + std::to_string(radius_ * scale_[k]) + ")");
+  }
   if (space.getVariableCount() != n)
     throw std::invalid_argument("BranchJetModel: jet space of a wrong dimension");
   const int D = space.getDegree();
@@ -312,6 +330,32 @@ BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& 
     for (size_t k = 0; k < mq.size(); ++k) {
       e[relevant_[k]] = mq[k];
       deg += mq[k];
+    }
+    if (!centred) {
+      // (h + d)^m re-expanded: every row contributes to all monomials up to degree D.
+      Jet mono = Jet::constant(space, 1.0);
+      for (size_t k = 0; k < mq.size(); ++k)
+        for (int e2 = 0; e2 < mq[k]; ++e2)
+          mono = mono * Jet::variable(space, relevant_[k], h[relevant_[k]]);
+      for (int i = 0; i < n; ++i) {
+        out.c[i].addScaled(drift(r, i * p), mono);
+        for (int j = 0; j < nu_; ++j) {
+          const double v = drift(r, i * p + 1 + j);
+          if (v == 0) continue;
+          out.l[i][j].addScaled(v, mono);
+          out.l_nonzero[i][j] = 1;
+        }
+        int col = i * p + 1 + nu_, pair = 0;
+        for (int j = 0; j < nu_; ++j)
+          for (int k = j; k < nu_; ++k, ++col, ++pair) {
+            const double v = (j == k ? 0.5 : 1.0) * drift(r, col);
+            if (v == 0) continue;
+            out.h[i][pair].addScaled(v, mono);
+            out.h_nonzero[i][pair] = 1;
+          }
+      }
+      for (int k = 0; k < nu_; ++k) out.b[k].addScaled(control(r, nq_ + k), mono);
+      continue;
     }
     if (deg > D) continue;
     const int m = space.findMonomial(e);

@@ -73,6 +73,11 @@ class BranchJetModel {
     std::vector<Jet> b;  ///< nu
   };
   QuadraticJets makeQuadraticJets(const JetSpace& space, bool check_fit) const;
+  /// The same expanded at the positions q (dimension nq) instead of q*: the fitted polynomial
+  /// re-expanded about q (exact algebra; its accuracy is the fit's inside the sample box, so
+  /// |q_i - q*_i| must not exceed radius * scale_i: std::invalid_argument otherwise).
+  QuadraticJets makeQuadraticJets(const JetSpace& space, bool check_fit,
+                                  const Eigen::VectorXd& q) const;
   /// u* (dimension nu): the velocities of the fit's centre.
   Eigen::VectorXd getVelocityCentre() const { return x_star_.tail(nu_); }
 
@@ -93,6 +98,7 @@ class BranchJetModel {
   std::vector<int> sigma_;
   Eigen::VectorXd x_star_;
   Eigen::VectorXd scale_;
+  double radius_ = 0;
   std::vector<int> relevant_;
   int fit_degree_ = 0, check_degree_ = 0;
   // q-monomials (in the relevant positions) of the fit; coefficient rows per monomial.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "averaging/core/branch_constructions.h"
+#include "averaging/core/richardson_derivative.h"
 
 namespace flapbody::averaging {
 
@@ -127,11 +128,22 @@ const JetSpace& ExactHigherOrderAveraging::getJetSpace(int degree) {
 }
 
 const BranchJetModel::QuadraticJets& ExactHigherOrderAveraging::getQuadraticJets(
-    const std::vector<int>& sigma, int degree, bool check_fit) {
+    const std::vector<int>& sigma, int degree, bool check_fit, const Eigen::VectorXd& q) {
+  // At the fit's positions: kept for the object's life; elsewhere (differences along the
+  // positions): one position at a time.
+  auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() && (a.array() == b.array()).all();
+  };
+  const bool centred = same(q, x_fit_.head(sys_.nq));
+  auto& cache = centred ? quadratic_ : moved_quadratic_;
+  if (!centred && !same(q, moved_q_)) {
+    moved_quadratic_.clear();
+    moved_q_ = q;
+  }
   const auto key = std::make_tuple(sigma, degree, check_fit);
-  auto it = quadratic_.find(key);
-  if (it == quadratic_.end())
-    it = quadratic_.emplace(key, getModel(sigma).makeQuadraticJets(getJetSpace(degree), check_fit))
+  auto it = cache.find(key);
+  if (it == cache.end())
+    it = cache.emplace(key, getModel(sigma).makeQuadraticJets(getJetSpace(degree), check_fit, q))
              .first;
   return it->second;
 }
@@ -159,14 +171,14 @@ MechanicalPullbackSystem ExactHigherOrderAveraging::makeFittedPullbackSystem() {
   p.nu = sys_.nu;
   p.switch_u = sys_.switch_u;
   p.scale = sys_.scale;
-  const JetSpace value_space(sys_.size(), 0);
-  p.control_velocity = [this, value_space](const Eigen::VectorXd& x,
-                                           const std::vector<int>& sigma) {
-    return Eigen::VectorXd(
-        getJetValue(getModel(sigma).makeControlJet(value_space, x, false)).tail(sys_.nu));
+  p.control_velocity = [this](const Eigen::VectorXd& x, const std::vector<int>& sigma) {
+    const BranchJetModel::QuadraticJets& j = getQuadraticJets(sigma, 0, false, x.head(sys_.nq));
+    Eigen::VectorXd b(sys_.nu);
+    for (int k = 0; k < sys_.nu; ++k) b[k] = j.b[k].getValue();
+    return b;
   };
-  p.biased_drift = [this, value_space](const Eigen::VectorXd& x, const std::vector<int>& sigma) {
-    return getJetValue(getModel(sigma).makeDriftJet(value_space, x, false));
+  p.biased_drift = [](const Eigen::VectorXd&, const std::vector<int>&) -> Eigen::VectorXd {
+    throw std::logic_error("exact higher-order averaging: the flow structure needs no drift");
   };
   return p;
 }
@@ -200,7 +212,8 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   }
   const int J = static_cast<int>(flow.crossing_k.size());
   std::vector<const std::vector<Jet>*> B;
-  for (const auto& sg : sigma) B.push_back(&getQuadraticJets(sg, w.degree, w.check).b);
+  for (const auto& sg : sigma)
+    B.push_back(&getQuadraticJets(sg, w.degree, w.check, w.x.head(nq)).b);
   std::vector<Jet> sj;
   for (int j = 0; j < J; ++j) {
     const int k = sys_.switch_u[flow.crossing_k[j]];
@@ -220,7 +233,8 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   }
   // Z_0 of the final branch at phi_s(x): the fit's quadratic in Delta = U - u*, exactly.
   const BranchJetModel& model = getModel(sigma.back());
-  const BranchJetModel::QuadraticJets& z = getQuadraticJets(sigma.back(), w.degree, w.check);
+  const BranchJetModel::QuadraticJets& z =
+      getQuadraticJets(sigma.back(), w.degree, w.check, w.x.head(nq));
   const Eigen::VectorXd u_star = model.getVelocityCentre();
   std::vector<Jet> delta;
   for (int k = 0; k < nu; ++k) {
@@ -446,20 +460,6 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
                                       "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
   static const int kOrder[terms] = {1, 2, 3, 3};
 
-  // A crossing away from s = 0 (a switching velocity off its surface) has an instant that moves
-  // with the positions: refused before any work (the same check as after the jets, below).
-  {
-    SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
-    const auto range = calcPrimitiveRange(input, options_.flow.samples_per_harmonic);
-    for (double level : flow.calcCrossingLevels(range.first, range.second))
-      if (level != 0)
-        throw std::invalid_argument(
-            "exact higher-order averaging: the flow crosses a switching surface at s = " +
-            std::to_string(level) +
-            " (a switching velocity is off its surface), so the crossing instants move with the "
-            "positions; use an operating point on the switching surfaces (flap rates 0) or the "
-            "series method");
-  }
   // Jets at x (degree order + 1: Jacobians of every term), main and check fit.
   std::vector<Eigen::VectorXd> value[2];
   std::vector<Eigen::MatrixXd> jac[2];
@@ -483,48 +483,60 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
       crossing_gradient = a.crossing_gradient;
     }
   }
-  // Columns along which the crossing instants move: the switching velocities (one-sided
-  // differences of the values); any other direction is refused (see the file comment).
+  // Columns along which the crossing instants move: from differences of the values. A switching
+  // velocity on its surface (x_j == 0): the mean of the one-sided derivatives (the value jumps
+  // there); every other such direction (positions and switching velocities off the surface,
+  // where the crossings move smoothly with x): central Richardson differences.
   std::vector<int> columns;
-  for (int k : sys_.switch_u) columns.push_back(sys_.nq + k);
   for (int j = 0; j < n; ++j) {
-    if (std::find(columns.begin(), columns.end(), j) != columns.end()) continue;
-    if (crossing_gradient[j] * sys_.scale[j] > 1e-12)
-      throw std::invalid_argument(
-          "exact higher-order averaging: the crossing instants move with " + sys_.names[j] +
-          " at this state (a switching velocity is off its surface); use an operating point on "
-          "the switching surfaces (flap rates 0) or the series method");
+    const bool on_surface =
+        j >= sys_.nq &&
+        std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) != sys_.switch_u.end() &&
+        x[j] == 0;
+    if (on_surface || crossing_gradient[j] * sys_.scale[j] > 1e-12) columns.push_back(j);
   }
   std::vector<Eigen::MatrixXd> column_error(terms, Eigen::MatrixXd::Zero(n, n));
   const double sf = options_.safety_factor;
   for (int j : columns) {
+    const bool one_sided =
+        j >= sys_.nq && x[j] == 0 &&
+        std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) != sys_.switch_u.end();
     const double h0 = options_.derivative_step * sys_.scale[j];
     auto value_at = [&](double t, bool check_fit, Eigen::VectorXd* qe) {
       Eigen::VectorXd y = x;
       y[j] += t;
       return calcStackedValue(y, input, order, check_fit, qe);
     };
-    Eigen::VectorXd sides = Eigen::VectorXd::Zero(terms * n), sides_error = sides;
-    Eigen::VectorXd fit_error = Eigen::VectorXd::Zero(terms * n);
-    for (int direction : {1, -1}) {
-      const Path path = [&](double t) {
-        Eigen::VectorXd qe;
-        const Eigen::VectorXd v = value_at(t, false, &qe);
-        return FieldValue{v, qe};
-      };
-      const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
-      sides += 0.5 * d.value;
-      sides_error += 0.5 * d.error;
-      // The fit's share: the one-sided quotient of (check fit - fit) at the two largest steps
-      // (the fit error of the values varies smoothly along the side).
-      const double t0 = direction * h0, t1 = 0.5 * t0;
+    const Path path = [&](double t) {
+      Eigen::VectorXd qe;
+      const Eigen::VectorXd v = value_at(t, false, &qe);
+      return FieldValue{v, qe};
+    };
+    // The fit's share: the quotient of (check fit - fit) between two steps (the fit error of
+    // the values varies smoothly along each side).
+    auto fitShare = [&](double t0, double t1) {
       const Eigen::VectorXd d0 = value_at(t0, true, nullptr) - value_at(t0, false, nullptr);
       const Eigen::VectorXd d1 = value_at(t1, true, nullptr) - value_at(t1, false, nullptr);
-      fit_error += 0.5 * sf * ((d0 - d1) / (t0 - t1)).cwiseAbs();
+      return Eigen::VectorXd(sf * ((d0 - d1) / (t0 - t1)).cwiseAbs());
+    };
+    Eigen::VectorXd column = Eigen::VectorXd::Zero(terms * n), column_err = column;
+    if (one_sided) {
+      for (int direction : {1, -1}) {
+        const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
+        column += 0.5 * d.value;
+        column_err += 0.5 * d.error + 0.5 * fitShare(direction * h0, 0.5 * direction * h0);
+      }
+    } else {
+      RichardsonOptions ro;
+      ro.max_levels = 6;
+      ro.relative_tolerance = 1e-9;
+      const VectorEstimate d = calcRichardsonDerivative(path, h0, 0.0, ro);
+      column = d.value;
+      column_err = d.error + fitShare(h0, -h0);
     }
     for (int k = 0; k < terms; ++k) {
-      for (int check = 0; check < 2; ++check) jac[check][k].col(j) = sides.segment(k * n, n);
-      column_error[k].col(j) = sides_error.segment(k * n, n) + fit_error.segment(k * n, n);
+      for (int check = 0; check < 2; ++check) jac[check][k].col(j) = column.segment(k * n, n);
+      column_error[k].col(j) = column_err.segment(k * n, n);
       jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
     }
   }

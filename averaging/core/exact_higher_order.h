@@ -31,14 +31,15 @@
 // The Jacobian A_k = D Lambda_k. Along every direction in which no crossing instant moves (at
 // hover, where the switching velocities are exactly 0, all positions and the non-switching
 // velocities: the crossings sit at s = 0 whatever q is) the jets' linear coefficients are the
-// derivative exactly. Along a switching velocity the pieces of [0, T] move with x (the boundary
-// terms), and the averaged field jumps across the surface (F picks up the branch jump of Z_0
-// on the crossing half-cycles): those columns are the mean of the one-sided derivatives (the
-// convention on the surface), each by one-sided differences of the VALUES Lambda_k(x + t e)
-// with Richardson extrapolation (one_sided_derivative.h), the values themselves from jets.
-// An operating point off the surface, where crossings move with q, is refused (the fit is
-// made at one q).
-//
+// derivative exactly. Along a switching velocity on its surface the pieces of [0, T] move with x
+// (the boundary terms), and the averaged field jumps across the surface (F picks up the branch
+// jump of Z_0 on the crossing half-cycles): those columns are the mean of the one-sided
+// derivatives (the convention on the surface), each by one-sided differences of the VALUES
+// Lambda_k(x + t e) with Richardson extrapolation (one_sided_derivative.h), the values
+// themselves from jets. Off the surfaces (a flap rate nonzero, e.g. the periodic orbit's t = 0
+// state) the crossing instants s* = -u_k / b_k(q) move smoothly with q and u_k: those columns are
+// central Richardson differences of the values, the branch fits re-expanded at the moved
+// positions (BranchJetModel::makeQuadraticJets at q, inside the fitted box).
 // Quadrature. F depends on t only through s(t) and is smooth between the instants where s(t)
 // reaches a crossing level (calcPrimitiveBreakpoints); each smooth piece is split into
 // `subdivisions` parts with `nodes` Gauss-Legendre nodes each, G at the nodes from the
@@ -119,7 +120,7 @@ class ExactHigherOrderAveraging {
   struct Workspace;
   const BranchJetModel& getModel(const std::vector<int>& sigma);
   const BranchJetModel::QuadraticJets& getQuadraticJets(const std::vector<int>& sigma, int degree,
-                                                        bool check_fit);
+                                                        bool check_fit, const Eigen::VectorXd& q);
   MechanicalPullbackSystem makeFittedPullbackSystem();
   JetField calcFlowJet(Workspace& w, const FlowEvaluation& flow, double s);
   Averages calcAverages(const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree,
@@ -133,6 +134,8 @@ class ExactHigherOrderAveraging {
   std::map<std::vector<int>, BranchJetModel> models_;
   std::map<int, JetSpace> spaces_;
   std::map<std::tuple<std::vector<int>, int, bool>, BranchJetModel::QuadraticJets> quadratic_;
+  std::map<std::tuple<std::vector<int>, int, bool>, BranchJetModel::QuadraticJets> moved_quadratic_;
+  Eigen::VectorXd moved_q_;
   long pullback_evaluations_ = 0;
 };
 

@@ -221,8 +221,26 @@ TEST(ExactHigherOrder, SecondOrderEqualsTheIntegralFormWithNumericalBrackets) {
         EXPECT_LE(std::abs(lambda2[i] - reference.lambda2.value[i]), reference.lambda2.error[i])
             << i;
     }
-    // Off the surface the crossing instants move with the positions: A is refused there.
-    if (!levels.empty()) EXPECT_THROW(exact.analyze(x, input, 2), std::invalid_argument);
+    if (levels.empty()) continue;
+    // Off the surface the crossing instants move with the positions and the off-surface flap
+    // rates: those columns of A come from central differences of the values (the branch fits
+    // re-expanded at the moved positions), the others from the jets. Against central Richardson
+    // differences of the values along every coordinate.
+    const fa::HigherOrderAnalysis a = exact.analyze(x, input, 2);
+    for (int j = 0; j < 6; ++j) {
+      const fa::Path path = [&](double h) {
+        Eigen::VectorXd y = x;
+        y[j] += h;
+        return exact.calcValue(y, input, 2, false);
+      };
+      const fa::VectorEstimate column = fa::calcRichardsonDerivative(path, 0.02, 0.0);
+      EXPECT_LT((a.total_jacobian.value.col(j) - column.value).cwiseAbs().maxCoeff(),
+                column.error.maxCoeff() + a.total_jacobian.error.col(j).maxCoeff() +
+                    1e-8 * a.total_jacobian.value.cwiseAbs().maxCoeff())
+          << "column " << j << "\n"
+          << a.total_jacobian.value.col(j).transpose() << "\n"
+          << column.value.transpose();
+    }
   }
 }
 
