@@ -51,10 +51,11 @@
 // over their orders in F at each t, as at first order.
 // Errors: quadrature (above) + safety_factor |fit - check fit| (the branch fields fitted to
 // degree fit_degree and check_degree) + the one-sided differences' estimates.
-// Cost (hawkmoth, 2 wings): 4 branch fits (about 5300 system evaluations each, shared with the
-// series method's fits only when the same object is used), then jet algebra only: at x* 4 start
-// branches x pieces x nodes pullback jets of degree order + 1, twice (check fit), plus
-// 2 switching velocities x 2 sides x (levels + 1) value evaluations of degree order.
+// Cost (hawkmoth, 2 wings): 4 branch fits (about 5300 system evaluations each; a series analysis
+// of the same point fits its own), then jet algebra only: at x* 4 start branches x pieces x
+// nodes pullback jets of degree order + 1, twice (check fit), plus 2 switching velocities x
+// 2 sides x (levels + 1 + 4) value evaluations of degree order. Measured (docs/PERFORMANCE.md):
+// about 1 s CPU at second order and 4.4 s at third, first-order trim and fits included.
 #include <map>
 #include <tuple>
 #include <vector>
