@@ -2,7 +2,7 @@
 // [--smoothing one-sided|smoothed] [--n N] [--U VALUE] [--at NAME=VALUE ...]
 // [--operating-point paper|symmetric] [--json]: A = D Lambda_1 (paper eq. 20), or at order 2
 // and 3 A_2nd = D(Lambda_1 + Lambda_2) (eq. 23) and A_3rd (averaging/adapter/
-// higher_order_hover.h, series method), at the averaged trim: eigenvalues and modes, the
+// higher_order_hover.h, series or exact method), at the averaged trim: eigenvalues and modes, the
 // per-term split, the paper's symmetric coordinates; at orders 2-3 also the Magnus
 // convergence figure and A and eigenvalues of every lower order.
 #include <iomanip>
