@@ -1,5 +1,6 @@
 #include "averaging/core/branch_jet_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -331,53 +332,75 @@ BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& 
       e[relevant_[k]] = mq[k];
       deg += mq[k];
     }
-    if (!centred) {
-      // (h + d)^m re-expanded: every row contributes to all monomials up to degree D.
-      Jet mono = Jet::constant(space, 1.0);
+    // The row's q-monomial (q - q*)^m as a jet about q: a single coefficient at q*, the
+    // re-expanded (h + d)^m elsewhere (every row then reaches all monomials up to degree D).
+    Jet mono(space);
+    if (centred) {
+      if (deg > D) continue;
+      mono.getCoefficients()[space.findMonomial(e)] = 1.0;
+    } else {
+      mono = Jet::constant(space, 1.0);
       for (size_t k = 0; k < mq.size(); ++k)
         for (int e2 = 0; e2 < mq[k]; ++e2)
           mono = mono * Jet::variable(space, relevant_[k], h[relevant_[k]]);
-      for (int i = 0; i < n; ++i) {
-        out.c[i].addScaled(drift(r, i * p), mono);
-        for (int j = 0; j < nu_; ++j) {
-          const double v = drift(r, i * p + 1 + j);
-          if (v == 0) continue;
-          out.l[i][j].addScaled(v, mono);
-          out.l_nonzero[i][j] = 1;
-        }
-        int col = i * p + 1 + nu_, pair = 0;
-        for (int j = 0; j < nu_; ++j)
-          for (int k = j; k < nu_; ++k, ++col, ++pair) {
-            const double v = (j == k ? 0.5 : 1.0) * drift(r, col);
-            if (v == 0) continue;
-            out.h[i][pair].addScaled(v, mono);
-            out.h_nonzero[i][pair] = 1;
-          }
-      }
-      for (int k = 0; k < nu_; ++k) out.b[k].addScaled(control(r, nq_ + k), mono);
-      continue;
     }
-    if (deg > D) continue;
-    const int m = space.findMonomial(e);
     for (int i = 0; i < n; ++i) {
-      out.c[i].getCoefficients()[m] += drift(r, i * p);
+      out.c[i].addScaled(drift(r, i * p), mono);
       for (int j = 0; j < nu_; ++j) {
         const double v = drift(r, i * p + 1 + j);
-        out.l[i][j].getCoefficients()[m] += v;
-        if (v != 0) out.l_nonzero[i][j] = 1;
+        if (v == 0) continue;
+        out.l[i][j].addScaled(v, mono);
+        out.l_nonzero[i][j] = 1;
       }
       int col = i * p + 1 + nu_, pair = 0;
       for (int j = 0; j < nu_; ++j)
         for (int k = j; k < nu_; ++k, ++col, ++pair) {
           // Z carries (1/2) Delta^T H Delta: h_jj / 2 and h_jk for j < k.
           const double v = (j == k ? 0.5 : 1.0) * drift(r, col);
-          out.h[i][pair].getCoefficients()[m] += v;
-          if (v != 0) out.h_nonzero[i][pair] = 1;
+          if (v == 0) continue;
+          out.h[i][pair].addScaled(v, mono);
+          out.h_nonzero[i][pair] = 1;
         }
     }
-    for (int k = 0; k < nu_; ++k) out.b[k].getCoefficients()[m] += control(r, nq_ + k);
+    for (int k = 0; k < nu_; ++k) out.b[k].addScaled(control(r, nq_ + k), mono);
   }
   return out;
+}
+
+BranchJetModelSet::BranchJetModelSet(const SwitchedMechanicalSystem& sys,
+                                     const Eigen::VectorXd& x_fit,
+                                     const BranchJetModelOptions& options)
+    : sys_(sys), x_fit_(x_fit), options_(options) {}
+
+const BranchJetModel& BranchJetModelSet::get(const std::vector<int>& sigma) {
+  auto it = models_.find(sigma);
+  if (it == models_.end())
+    it = models_.emplace(sigma, BranchJetModel::fit(sys_, sigma, x_fit_, options_)).first;
+  return it->second;
+}
+
+std::vector<std::vector<int>> BranchJetModelSet::getBranches() const {
+  std::vector<std::vector<int>> out;
+  for (const auto& [sigma, m] : models_) out.push_back(sigma);
+  return out;
+}
+
+long BranchJetModelSet::getEvaluations() const {
+  long e = 0;
+  for (const auto& [s, m] : models_) e += m.getEvaluations();
+  return e;
+}
+
+double BranchJetModelSet::getQuadraticDeviation() const {
+  double d = 0;
+  for (const auto& [s, m] : models_) d = std::max(d, m.getQuadraticDeviation());
+  return d;
+}
+
+double BranchJetModelSet::getFitResidual() const {
+  double d = 0;
+  for (const auto& [s, m] : models_) d = std::max(d, m.getFitResidual());
+  return d;
 }
 
 }  // namespace flapbody::averaging

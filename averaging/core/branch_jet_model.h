@@ -24,6 +24,7 @@
 //   JetSpace space(sys.size(), 4);
 //   JetField z = m.makeDriftJet(space, x, false), y = m.makeControlJet(space, x, false);
 #include <Eigen/Dense>
+#include <map>
 #include <vector>
 
 #include "averaging/core/switched_mechanical_system.h"
@@ -109,6 +110,30 @@ class BranchJetModel {
   double quadratic_deviation_ = 0;
   double fit_residual_ = 0;
   long evaluations_ = 0;
+};
+
+/// The fits of the branches a computation visits, made lazily (once per branch) at one point
+/// x_fit (dimension n): what the series and the exact higher-order averagings share.
+class BranchJetModelSet {
+ public:
+  BranchJetModelSet(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x_fit,
+                    const BranchJetModelOptions& options);
+  /// The fit of branch sigma (fitted on first use).
+  const BranchJetModel& get(const std::vector<int>& sigma);
+  const Eigen::VectorXd& getFitState() const { return x_fit_; }
+  /// The branches fitted so far, in branch order.
+  std::vector<std::vector<int>> getBranches() const;
+  /// Over the branches fitted so far: system evaluations, and the largest quadratic deviation
+  /// and fit residual.
+  long getEvaluations() const;
+  double getQuadraticDeviation() const;
+  double getFitResidual() const;
+
+ private:
+  SwitchedMechanicalSystem sys_;
+  Eigen::VectorXd x_fit_;
+  BranchJetModelOptions options_;
+  std::map<std::vector<int>, BranchJetModel> models_;
 };
 
 }  // namespace flapbody::averaging

@@ -105,20 +105,13 @@ struct ExactHigherOrderAveraging::Averages {
 ExactHigherOrderAveraging::ExactHigherOrderAveraging(const SwitchedMechanicalSystem& sys,
                                                      const Eigen::VectorXd& x_fit,
                                                      const ExactHigherOrderOptions& options)
-    : sys_(sys), x_fit_(x_fit), options_(options) {
+    : sys_(sys), options_(options), fits_(sys, x_fit, options.fit) {
   if (x_fit.size() != sys.size())
     throw std::invalid_argument("ExactHigherOrderAveraging: x_fit has a wrong size");
   if (options.nodes < 4 || options.nodes % 2 != 0)
     throw std::invalid_argument("ExactHigherOrderAveraging: nodes must be even and >= 4");
   if (options.subdivisions < 1)
     throw std::invalid_argument("ExactHigherOrderAveraging: subdivisions must be >= 1");
-}
-
-const BranchJetModel& ExactHigherOrderAveraging::getModel(const std::vector<int>& sigma) {
-  auto it = models_.find(sigma);
-  if (it == models_.end())
-    it = models_.emplace(sigma, BranchJetModel::fit(sys_, sigma, x_fit_, options_.fit)).first;
-  return it->second;
 }
 
 const JetSpace& ExactHigherOrderAveraging::getJetSpace(int degree) {
@@ -134,7 +127,7 @@ const BranchJetModel::QuadraticJets& ExactHigherOrderAveraging::getQuadraticJets
   auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return a.size() == b.size() && (a.array() == b.array()).all();
   };
-  const bool centred = same(q, x_fit_.head(sys_.nq));
+  const bool centred = same(q, fits_.getFitState().head(sys_.nq));
   auto& cache = centred ? quadratic_ : moved_quadratic_;
   if (!centred && !same(q, moved_q_)) {
     moved_quadratic_.clear();
@@ -143,26 +136,16 @@ const BranchJetModel::QuadraticJets& ExactHigherOrderAveraging::getQuadraticJets
   const auto key = std::make_tuple(sigma, degree, check_fit);
   auto it = cache.find(key);
   if (it == cache.end())
-    it = cache.emplace(key, getModel(sigma).makeQuadraticJets(getJetSpace(degree), check_fit, q))
+    it = cache.emplace(key, fits_.get(sigma).makeQuadraticJets(getJetSpace(degree), check_fit, q))
              .first;
   return it->second;
 }
 
-long ExactHigherOrderAveraging::getSystemEvaluations() const {
-  long e = 0;
-  for (const auto& [s, m] : models_) e += m.getEvaluations();
-  return e;
-}
+long ExactHigherOrderAveraging::getSystemEvaluations() const { return fits_.getEvaluations(); }
 double ExactHigherOrderAveraging::getQuadraticDeviation() const {
-  double d = 0;
-  for (const auto& [s, m] : models_) d = std::max(d, m.getQuadraticDeviation());
-  return d;
+  return fits_.getQuadraticDeviation();
 }
-double ExactHigherOrderAveraging::getFitResidual() const {
-  double d = 0;
-  for (const auto& [s, m] : models_) d = std::max(d, m.getFitResidual());
-  return d;
-}
+double ExactHigherOrderAveraging::getFitResidual() const { return fits_.getFitResidual(); }
 
 MechanicalPullbackSystem ExactHigherOrderAveraging::makeFittedPullbackSystem() {
   // The crossing structure from the fitted b (the same b the jets use).
@@ -232,7 +215,7 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
     U.push_back(Uk);
   }
   // Z_0 of the final branch at phi_s(x): the fit's quadratic in Delta = U - u*, exactly.
-  const BranchJetModel& model = getModel(sigma.back());
+  const BranchJetModel& model = fits_.get(sigma.back());
   const BranchJetModel::QuadraticJets& z =
       getQuadraticJets(sigma.back(), w.degree, w.check, w.x.head(nq));
   const Eigen::VectorXd u_star = model.getVelocityCentre();
@@ -298,14 +281,21 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
   return F;
 }
 
+ExactHigherOrderAveraging::Workspace ExactHigherOrderAveraging::makeWorkspace(
+    int degree, const Eigen::VectorXd& x, bool check_fit, double bias) {
+  const JetSpace& space = getJetSpace(degree);
+  Workspace w{space, degree, x, check_fit, bias, {}, Eigen::VectorXd::Zero(sys_.size())};
+  for (int k = 0; k < sys_.nu; ++k)
+    w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
+  return w;
+}
+
 JetField ExactHigherOrderAveraging::calcPullbackJet(int degree, const Eigen::VectorXd& x,
                                                     const PeriodicInput& input, double t,
                                                     const std::vector<int>& start_branch,
                                                     bool check_fit) {
   const JetSpace& space = getJetSpace(degree);
-  Workspace w{space, degree, x, check_fit, input.getMean(), {}, Eigen::VectorXd::Zero(sys_.size())};
-  for (int k = 0; k < sys_.nu; ++k)
-    w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
+  Workspace w = makeWorkspace(degree, x, check_fit, input.getMean());
   SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
   const double s = input.calcZeroMeanPrimitive(t);
   JetField out = makeZeroJetField(space);
@@ -320,9 +310,7 @@ ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
   if (x.size() != sys_.size())
     throw std::invalid_argument("ExactHigherOrderAveraging: state of a wrong size");
   const JetSpace& space = getJetSpace(degree);
-  Workspace w{space, degree, x, check_fit, input.getMean(), {}, Eigen::VectorXd::Zero(sys_.size())};
-  for (int k = 0; k < sys_.nu; ++k)
-    w.u.push_back(Jet::variable(space, sys_.nq + k, x[sys_.nq + k]));
+  Workspace w = makeWorkspace(degree, x, check_fit, input.getMean());
   SwitchedFlow flow(makeFittedPullbackSystem(), x, options_.flow);
   const auto range = calcPrimitiveRange(input, options_.flow.samples_per_harmonic);
   std::vector<double> bps =
@@ -487,20 +475,19 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
   // velocity on its surface (x_j == 0): the mean of the one-sided derivatives (the value jumps
   // there); every other such direction (positions and switching velocities off the surface,
   // where the crossings move smoothly with x): central Richardson differences.
+  auto isOnSurface = [&](int j) {
+    return j >= sys_.nq && x[j] == 0 &&
+           std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) !=
+               sys_.switch_u.end();
+  };
   std::vector<int> columns;
   for (int j = 0; j < n; ++j) {
-    const bool on_surface =
-        j >= sys_.nq &&
-        std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) != sys_.switch_u.end() &&
-        x[j] == 0;
-    if (on_surface || crossing_gradient[j] * sys_.scale[j] > 1e-12) columns.push_back(j);
+    if (isOnSurface(j) || crossing_gradient[j] * sys_.scale[j] > 1e-12) columns.push_back(j);
   }
   std::vector<Eigen::MatrixXd> column_error(terms, Eigen::MatrixXd::Zero(n, n));
   const double sf = options_.safety_factor;
   for (int j : columns) {
-    const bool one_sided =
-        j >= sys_.nq && x[j] == 0 &&
-        std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) != sys_.switch_u.end();
+    const bool one_sided = isOnSurface(j);
     const double h0 = options_.derivative_step * sys_.scale[j];
     auto value_at = [&](double t, bool check_fit, Eigen::VectorXd* qe) {
       Eigen::VectorXd y = x;
@@ -577,7 +564,7 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
   out.lambda = lambda;
   out.jacobian = jacobian;
   out.coefficient_error = relative_quadrature;
-  for (const auto& [sigma, m] : models_) out.branches.push_back(sigma);
+  out.branches = fits_.getBranches();
   return out;
 }
 

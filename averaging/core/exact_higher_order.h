@@ -119,10 +119,10 @@ class ExactHigherOrderAveraging {
  private:
   struct Averages;
   struct Workspace;
-  const BranchJetModel& getModel(const std::vector<int>& sigma);
   const BranchJetModel::QuadraticJets& getQuadraticJets(const std::vector<int>& sigma, int degree,
                                                         bool check_fit, const Eigen::VectorXd& q);
   MechanicalPullbackSystem makeFittedPullbackSystem();
+  Workspace makeWorkspace(int degree, const Eigen::VectorXd& x, bool check_fit, double bias);
   JetField calcFlowJet(Workspace& w, const FlowEvaluation& flow, double s);
   Averages calcAverages(const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree,
                         bool check_fit, bool with_magnus, bool with_coarse);
@@ -130,9 +130,8 @@ class ExactHigherOrderAveraging {
                                    bool check_fit, Eigen::VectorXd* quadrature_error);
 
   SwitchedMechanicalSystem sys_;
-  Eigen::VectorXd x_fit_;
   ExactHigherOrderOptions options_;
-  std::map<std::vector<int>, BranchJetModel> models_;
+  BranchJetModelSet fits_;
   std::map<int, JetSpace> spaces_;
   std::map<std::tuple<std::vector<int>, int, bool>, BranchJetModel::QuadraticJets> quadratic_;
   std::map<std::tuple<std::vector<int>, int, bool>, BranchJetModel::QuadraticJets> moved_quadratic_;

@@ -93,7 +93,7 @@ std::vector<Eigen::VectorXd> calcVariation(const std::vector<JetField>& basis,
 HigherOrderSeriesAveraging::HigherOrderSeriesAveraging(const SwitchedMechanicalSystem& sys,
                                                        const Eigen::VectorXd& x_fit,
                                                        const HigherOrderSeriesOptions& options)
-    : sys_(sys), x_fit_(x_fit), options_(options) {
+    : sys_(sys), options_(options), fits_(sys, x_fit, options.fit) {
   if (x_fit.size() != sys.size())
     throw std::invalid_argument("HigherOrderSeriesAveraging: x_fit has a wrong size");
   if (options.construction == SeriesConstruction::Smoothed && !(options.smoothing > 0))
@@ -101,28 +101,13 @@ HigherOrderSeriesAveraging::HigherOrderSeriesAveraging(const SwitchedMechanicalS
         "HigherOrderSeriesAveraging: the smoothed construction needs n > 0");
 }
 
-const BranchJetModel& HigherOrderSeriesAveraging::getModel(const std::vector<int>& sigma) {
-  auto it = models_.find(sigma);
-  if (it == models_.end())
-    it = models_.emplace(sigma, BranchJetModel::fit(sys_, sigma, x_fit_, options_.fit)).first;
-  return it->second;
-}
-
 long HigherOrderSeriesAveraging::getSystemEvaluations() const {
-  long e = flow_evaluations_;
-  for (const auto& [s, m] : models_) e += m.getEvaluations();
-  return e;
+  return flow_evaluations_ + fits_.getEvaluations();
 }
 double HigherOrderSeriesAveraging::getQuadraticDeviation() const {
-  double d = 0;
-  for (const auto& [s, m] : models_) d = std::max(d, m.getQuadraticDeviation());
-  return d;
+  return fits_.getQuadraticDeviation();
 }
-double HigherOrderSeriesAveraging::getFitResidual() const {
-  double d = 0;
-  for (const auto& [s, m] : models_) d = std::max(d, m.getFitResidual());
-  return d;
-}
+double HigherOrderSeriesAveraging::getFitResidual() const { return fits_.getFitResidual(); }
 
 AveragingCoefficients HigherOrderSeriesAveraging::calcCoefficients(
     const Eigen::VectorXd& x, const PeriodicInput& input, int order,
@@ -209,7 +194,7 @@ HigherOrderSeriesAveraging::Basis HigherOrderSeriesAveraging::makeBasis(
       Jet w = Jet::constant(space, 1.0);
       for (int k = 0; k < m; ++k)
         w = w * (0.5 * (Jet::constant(space, 1.0) + static_cast<double>(sigma[k]) * h[k]));
-      const BranchJetModel& model = getModel(sigma);
+      const BranchJetModel& model = fits_.get(sigma);
       const JetField zs = model.makeDriftJet(space, x, check_fit);
       const JetField ys = model.makeControlJet(space, x, check_fit);
       for (size_t i = 0; i < z0.size(); ++i) {
@@ -227,7 +212,7 @@ HigherOrderSeriesAveraging::Basis HigherOrderSeriesAveraging::makeBasis(
     if (std::find(needed.begin(), needed.end(), sigma) == needed.end()) {
       for (int j = 0; j < 3; ++j) basis.fields.push_back(makeZeroJetField(space));
     } else {
-      const BranchJetModel& model = getModel(sigma);
+      const BranchJetModel& model = fits_.get(sigma);
       const JetField y = model.makeControlJet(space, x, check_fit);
       const JetField z0 = addScaled(model.makeDriftJet(space, x, check_fit), bias, y);
       const JetField y1 = calcJetBracket(y, z0);

@@ -96,7 +96,6 @@ class HigherOrderSeriesAveraging {
     std::vector<JetField> fields;
     std::vector<std::string> groups;
   };
-  const BranchJetModel& getModel(const std::vector<int>& sigma);
   // Coefficients and the basis' branch list at x (one-sided: the sides of the flow).
   AveragingCoefficients calcCoefficients(const Eigen::VectorXd& x, const PeriodicInput& input,
                                          int order, std::vector<std::vector<int>>& branches);
@@ -104,9 +103,8 @@ class HigherOrderSeriesAveraging {
                   const std::vector<std::vector<int>>& branches, bool check_fit);
 
   SwitchedMechanicalSystem sys_;
-  Eigen::VectorXd x_fit_;
   HigherOrderSeriesOptions options_;
-  std::map<std::vector<int>, BranchJetModel> models_;
+  BranchJetModelSet fits_;
   long flow_evaluations_ = 0;
 };
 
