@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -30,6 +31,23 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 }
 
 void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+void writeHoverFiguresJson(nlohmann::json& j, const HoverFigures& h, double frequency) {
+  j["I_11"] = h.I_11;
+  j["I_21"] = h.I_21;
+  j["I_31"] = h.I_31;
+  j["C_La"] = h.lift_slope;
+  j["I_F"] = h.I_F;
+  j["I_F_lumped"] = h.I_F_lumped;
+  j["k_L"] = h.k_L;
+  j["alpha_m_deg"] = h.alpha_m * 180 / M_PI;
+  j["frequency"] = frequency;
+  j["omega"] = h.omega;
+  j["flap_rate_amplitude"] = h.flap_rate_amplitude;
+  j["flap_amplitude_deg"] = h.flap_amplitude * 180 / M_PI;
+  j["U_trim_eq19"] = h.U_trim_eq19;
+  j["U_trim_eq19_total"] = h.U_trim_eq19_total;
+}
 
 void Progress::update(double done, double total) {
   const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "plugin/flap_model.h"
+#include "plugin/hover_figures.h"
 
 namespace flapbody::app {
 
@@ -20,6 +21,10 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 
 /// Prints JSON to stdout (2-space indent, full double precision).
 void printJson(const nlohmann::json& j);
+
+/// The hover figures of eq. 19 (chord moments, I_F, k_L, stroke, U_trim_eq19) as JSON keys of
+/// j, shared by `flapbody info` and the report's model section. frequency: the stroke's [Hz].
+void writeHoverFiguresJson(nlohmann::json& j, const HoverFigures& h, double frequency);
 
 /// A progress line on stderr (rewritten in place on a terminal, every 10 % otherwise),
 /// shown only once the work has run for a second: short runs stay quiet.

@@ -98,6 +98,21 @@ nlohmann::json modesJson(const averaging::StabilityResult& r) {
   return j;
 }
 
+namespace {
+
+// A, its error, the eigen-analysis and the verdict: the keys every stability JSON shares.
+void jacobianJson(nlohmann::json& j, const averaging::StabilityResult& st) {
+  j["A"] = toJson(st.jacobian.value);
+  j["A_error"] = toJson(st.jacobian.error);
+  j["eigenvalues"] = toJson(st.eigenvalues);
+  j["eigenvalue_errors"] = toJson(st.eigenvalue_errors);
+  j["modes"] = modesJson(st);
+  j["verdict"] = averaging::toString(st.verdict);
+  j["verdict_resolved"] = st.verdict_resolved;
+}
+
+}  // namespace
+
 void symmetricJson(nlohmann::json& j, const averaging::SymmetricDecomposition& d) {
   j["symmetric_names"] =
       std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
@@ -118,13 +133,7 @@ nlohmann::json stabilityJson(const averaging::AveragedStability& a, const std::s
   j["model"] = model_path;
   j["order"] = order;
   j["trimmed"] = a.trimmed;
-  j["A"] = toJson(st.jacobian.value);
-  j["A_error"] = toJson(st.jacobian.error);
-  j["eigenvalues"] = toJson(st.eigenvalues);
-  j["eigenvalue_errors"] = toJson(st.eigenvalue_errors);
-  j["modes"] = modesJson(st);
-  j["verdict"] = averaging::toString(st.verdict);
-  j["verdict_resolved"] = st.verdict_resolved;
+  jacobianJson(j, st);
   nlohmann::json terms = nlohmann::json::array();
   for (size_t k = 0; k < a.terms.names.size(); ++k)
     terms.push_back({{"name", a.terms.names[k]}, {"A", toJson(a.terms.jacobians[k].value)}});
@@ -169,13 +178,7 @@ nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h
     j["U_trim_relative_to_first_order_balance"] = h.trim_relative_to_first_order_balance;
   }
   if (!h.balance_row.empty()) j["balance_row"] = h.balance_row;
-  j["A"] = toJson(st.jacobian.value);
-  j["A_error"] = toJson(st.jacobian.error);
-  j["eigenvalues"] = toJson(st.eigenvalues);
-  j["eigenvalue_errors"] = toJson(st.eigenvalue_errors);
-  j["modes"] = modesJson(st);
-  j["verdict"] = averaging::toString(st.verdict);
-  j["verdict_resolved"] = st.verdict_resolved;
+  jacobianJson(j, st);
   nlohmann::json by_order = nlohmann::json::array();
   for (int k = 0; k < h.order; ++k) {
     nlohmann::json e;

@@ -75,25 +75,12 @@ void run(const InfoOptions& o) {
                           {"C_La", wi.lift_slope}});
   }
   if (h.available) {
-    j["I_11"] = h.I_11;
-    j["I_21"] = h.I_21;
-    j["I_31"] = h.I_31;
+    writeHoverFiguresJson(j, h, d.stroke->frequency);
     j["I_12"] = h.I_12;
     j["I_22"] = h.I_22;
     j["I_13"] = h.I_13;
-    j["C_La"] = h.lift_slope;
-    j["I_F"] = h.I_F;
     j["I_x"] = h.I_x;
     j["I_y"] = h.I_y;
-    j["I_F_lumped"] = h.I_F_lumped;
-    j["k_L"] = h.k_L;
-    j["alpha_m_deg"] = h.alpha_m * 180 / M_PI;
-    j["frequency"] = d.stroke->frequency;
-    j["omega"] = h.omega;
-    j["flap_rate_amplitude"] = h.flap_rate_amplitude;
-    j["flap_amplitude_deg"] = h.flap_amplitude * 180 / M_PI;
-    j["U_trim_eq19"] = h.U_trim_eq19;
-    j["U_trim_eq19_total"] = h.U_trim_eq19_total;
   }
   if (o.json) {
     printJson(j);

@@ -40,6 +40,28 @@ void printEigenvalues(std::ostream& out, const averaging::StabilityResult& st) {
         << "  " << m.label << (m.neutral ? "  (neutral)" : "") << "\n";
 }
 
+void printVerdict(std::ostream& out, const averaging::StabilityResult& st) {
+  out << "verdict: " << averaging::toString(st.verdict)
+      << (st.verdict_resolved ? "" : " (not resolved by the accuracy of A)") << "\n";
+}
+
+// The paper's symmetric block and its eigenvalues (and the antisymmetric ones if asked).
+void printSymmetric(std::ostream& out, const averaging::SymmetricDecomposition& d,
+                    bool with_antisymmetric) {
+  std::vector<std::string> names(d.names.begin(), d.names.begin() + d.symmetric_count);
+  out << "paper's symmetric coordinates:\n";
+  printMatrix(out, d.symmetric_block.value, names);
+  out << "eigenvalues (symmetric):";
+  for (int i = 0; i < d.symmetric_stability.eigenvalues.size(); ++i)
+    out << " " << d.symmetric_stability.eigenvalues[i];
+  if (with_antisymmetric) {
+    out << "\neigenvalues (antisymmetric):";
+    for (int i = 0; i < d.antisymmetric_stability.eigenvalues.size(); ++i)
+      out << " " << d.antisymmetric_stability.eigenvalues[i];
+  }
+  out << "\n";
+}
+
 const char* kOrderNames[] = {"", "first", "second", "third"};
 
 void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice op) {
@@ -84,21 +106,11 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
       << ", Magnus condition int ||A(t)|| dt = " << h.analysis.magnus_condition
       << " (converges below pi)\neigenvalues:\n";
   printEigenvalues(out, st);
-  out << "verdict: " << j["verdict"].get<std::string>()
-      << (st.verdict_resolved ? "" : " (not resolved by the accuracy of A)") << "\n";
+  printVerdict(out, st);
   for (int k = 0; k + 1 < h.order; ++k)
     out << "  order " << k + 1 << ": " << averaging::toString(h.stability_by_order[k].verdict)
         << "\n";
-  if (h.has_symmetric) {
-    const auto& d = h.symmetric;
-    std::vector<std::string> names(d.names.begin(), d.names.begin() + d.symmetric_count);
-    out << "paper's symmetric coordinates:\n";
-    printMatrix(out, d.symmetric_block.value, names);
-    out << "eigenvalues (symmetric):";
-    for (int i = 0; i < d.symmetric_stability.eigenvalues.size(); ++i)
-      out << " " << d.symmetric_stability.eigenvalues[i];
-    out << "\n";
-  }
+  if (h.has_symmetric) printSymmetric(out, h.symmetric, false);
   std::cout << out.str();
 }
 
@@ -153,25 +165,9 @@ void run(const StabilityCli& o) {
   out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\nA = D Lambda_1:\n";
   printMatrix(out, st.jacobian.value, a.trim.state_names);
   out << "max |A_error| = " << st.jacobian.error.maxCoeff() << "\neigenvalues:\n";
-  for (const auto& m : st.modes)
-    out << "  " << std::setw(12) << m.eigenvalue.real() << (m.eigenvalue.imag() < 0 ? " - " : " + ")
-        << std::setw(10) << std::abs(m.eigenvalue.imag()) << "i  +- " << std::setw(9) << m.error
-        << "  " << m.label << (m.neutral ? "  (neutral)" : "") << "\n";
-  out << "verdict: " << j["verdict"].get<std::string>()
-      << (st.verdict_resolved ? "" : " (not resolved by the accuracy of A)") << "\n";
-  if (a.has_symmetric) {
-    const auto& d = a.symmetric;
-    std::vector<std::string> names(d.names.begin(), d.names.begin() + d.symmetric_count);
-    out << "paper's symmetric coordinates:\n";
-    printMatrix(out, d.symmetric_block.value, names);
-    out << "eigenvalues (symmetric):";
-    for (int i = 0; i < d.symmetric_stability.eigenvalues.size(); ++i)
-      out << " " << d.symmetric_stability.eigenvalues[i];
-    out << "\neigenvalues (antisymmetric):";
-    for (int i = 0; i < d.antisymmetric_stability.eigenvalues.size(); ++i)
-      out << " " << d.antisymmetric_stability.eigenvalues[i];
-    out << "\n";
-  }
+  printEigenvalues(out, st);
+  printVerdict(out, st);
+  if (a.has_symmetric) printSymmetric(out, a.symmetric, true);
   std::cout << out.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "apps/app_common.h"
 #include "plugin/hover_figures.h"
 
 namespace flapbody::app::report {
@@ -42,22 +43,7 @@ nlohmann::json calcModelSummary(const FlapModel& model, const std::string& path)
                           {"C_La", wi.lift_slope},
                           {"span_quadrature_nodes", wi.description->quadrature_nodes}});
   }
-  if (h.available) {
-    j["I_11"] = h.I_11;
-    j["I_21"] = h.I_21;
-    j["I_31"] = h.I_31;
-    j["C_La"] = h.lift_slope;
-    j["I_F"] = h.I_F;
-    j["I_F_lumped"] = h.I_F_lumped;
-    j["k_L"] = h.k_L;
-    j["alpha_m_deg"] = h.alpha_m * 180 / M_PI;
-    j["frequency"] = d.stroke->frequency;
-    j["omega"] = h.omega;
-    j["flap_rate_amplitude"] = h.flap_rate_amplitude;
-    j["flap_amplitude_deg"] = h.flap_amplitude * 180 / M_PI;
-    j["U_trim_eq19"] = h.U_trim_eq19;
-    j["U_trim_eq19_total"] = h.U_trim_eq19_total;
-  }
+  if (h.available) writeHoverFiguresJson(j, h, d.stroke->frequency);
   return j;
 }
 

@@ -145,6 +145,16 @@ void trimSection(Document& d, const json& t) {
           rows);
 }
 
+// A in the paper's symmetric coordinates, as a table (when the section has it).
+void symmetricTable(Document& d, const json& v) {
+  if (!v.contains("A_symmetric")) return;
+  std::vector<std::string> names;
+  for (const auto& n : v["symmetric_names"]) names.push_back(n.get<std::string>());
+  std::vector<std::string> header = {""};
+  header.insert(header.end(), names.begin(), names.end());
+  d.table(header, matrixRows(v["A_symmetric"], names));
+}
+
 void stabilitySection(Document& d, const json& s) {
   d.heading(2, "Averaged Jacobians and eigenvalues");
   d.paragraph(
@@ -155,13 +165,7 @@ void stabilitySection(Document& d, const json& s) {
       "eigenvectors and the per-term split are in report.json (stability.first_order.*).");
   for (const auto& [name, v] : s["first_order"].items()) {
     d.heading(3, "First order, " + name);
-    if (v.contains("A_symmetric")) {
-      std::vector<std::string> names;
-      for (const auto& n : v["symmetric_names"]) names.push_back(n.get<std::string>());
-      std::vector<std::string> header = {""};
-      header.insert(header.end(), names.begin(), names.end());
-      d.table(header, matrixRows(v["A_symmetric"], names));
-    }
+    symmetricTable(d, v);
     std::vector<std::vector<std::string>> rows;
     for (const auto& m : v["modes"])
       rows.push_back({cplx(m["eigenvalue"], 6), num(m["error"], 2), m["label"].get<std::string>(),
@@ -194,13 +198,7 @@ void higherOrderSection(Document& d, const json& s) {
                 (v["magnus_condition"].get<double>() < M_PI ? " < pi (the series converges)."
                                                             : " >= pi: the averaging series is "
                                                               "not known to converge here."));
-    if (v.contains("A_symmetric")) {
-      std::vector<std::string> names;
-      for (const auto& n : v["symmetric_names"]) names.push_back(n.get<std::string>());
-      std::vector<std::string> header = {""};
-      header.insert(header.end(), names.begin(), names.end());
-      d.table(header, matrixRows(v["A_symmetric"], names));
-    }
+    symmetricTable(d, v);
     std::vector<std::vector<std::string>> rows;
     for (const auto& b : v["by_order"])
       rows.push_back({"up to order " + std::to_string(b["order"].get<int>()),
