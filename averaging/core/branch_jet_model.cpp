@@ -231,6 +231,17 @@ JetField BranchJetModel::makeControlJet(const JetSpace& space, const Eigen::Vect
   return makeJet(space, x, check_fit, false);
 }
 
+int BranchJetModel::setRowExponents(int row, std::vector<int>& e) const {
+  const std::vector<int>& mq = monomials_[row];
+  std::fill(e.begin(), e.end(), 0);
+  int degree = 0;
+  for (size_t k = 0; k < mq.size(); ++k) {
+    e[relevant_[k]] = mq[k];
+    degree += mq[k];
+  }
+  return degree;
+}
+
 JetField BranchJetModel::makeJet(const JetSpace& space, const Eigen::VectorXd& x, bool check_fit,
                                  bool drift) const {
   const int n = nq_ + nu_;
@@ -248,13 +259,7 @@ JetField BranchJetModel::makeJet(const JetSpace& space, const Eigen::VectorXd& x
   JetField out = makeZeroJetField(space);
   std::vector<int> e(n, 0);
   for (int r = 0; r < c.rows(); ++r) {
-    const std::vector<int>& mq = monomials_[r];
-    int deg = 0;
-    std::fill(e.begin(), e.end(), 0);
-    for (size_t k = 0; k < mq.size(); ++k) {
-      e[relevant_[k]] = mq[k];
-      deg += mq[k];
-    }
+    const int deg = setRowExponents(r, e);
     if (deg > D) continue;
     const int base = space.findMonomial(e);
     if (!drift) {
@@ -326,12 +331,7 @@ BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& 
   std::vector<int> e(n, 0);
   for (int r = 0; r < drift.rows(); ++r) {
     const std::vector<int>& mq = monomials_[r];
-    int deg = 0;
-    std::fill(e.begin(), e.end(), 0);
-    for (size_t k = 0; k < mq.size(); ++k) {
-      e[relevant_[k]] = mq[k];
-      deg += mq[k];
-    }
+    const int deg = setRowExponents(r, e);
     // The row's q-monomial (q - q*)^m as a jet about q: a single coefficient at q*, the
     // re-expanded (h + d)^m elsewhere (every row then reaches all monomials up to degree D).
     Jet mono(space);

@@ -95,6 +95,8 @@ class BranchJetModel {
  private:
   JetField makeJet(const JetSpace& space, const Eigen::VectorXd& x, bool check_fit,
                    bool drift) const;
+  // The exponents (dimension n, velocities 0) of fit row `row`'s q-monomial; returns its degree.
+  int setRowExponents(int row, std::vector<int>& e) const;
   int nq_ = 0, nu_ = 0;
   std::vector<int> sigma_;
   Eigen::VectorXd x_star_;
