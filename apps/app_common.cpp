@@ -12,24 +12,6 @@
 
 namespace flapbody::app {
 
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot be written (cannot create " + tmp + ")");
-    out.precision(17);
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-    out.close();
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw std::runtime_error(path + ": cannot be written (rename from " + tmp + " failed)");
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
-  }
-}
-
 void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 void writeHoverFiguresJson(nlohmann::json& j, const HoverFigures& h, double frequency) {

@@ -1,6 +1,5 @@
 #pragma once
-// Shared pieces of the flapbody subcommands: atomic output files (write to a temporary
-// name, rename on success, so that a failure never leaves a partial file), JSON printing,
+// Shared pieces of the flapbody subcommands: output files (apps/output_file.h), JSON printing,
 // progress on stderr, and loading a model with the options every command shares.
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -9,15 +8,11 @@
 #include <ostream>
 #include <string>
 
+#include "apps/output_file.h"
 #include "plugin/flap_model.h"
 #include "plugin/hover_figures.h"
 
 namespace flapbody::app {
-
-/// Writes `path` through `write`: into a temporary file beside it, renamed over `path`
-/// only when `write` returned normally; the temporary is removed on any failure.
-/// Throws std::runtime_error naming the path if it cannot be written.
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 /// Prints JSON to stdout (2-space indent, full double precision).
 void printJson(const nlohmann::json& j);

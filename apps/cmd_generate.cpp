@@ -17,12 +17,13 @@ struct GenerateOptions {
 };
 
 void run(const GenerateOptions& o) {
+  checkOutputPath("-o", o.out);
   const Morphology m = readMorphologyJson(o.morphology);
   const std::string urdf = writeUrdf(m);
   // The generated file must load: check before it replaces anything.
   const ModelDescription d = parseModelString(urdf, o.out);
   FlapModel::build(d);
-  writeFileAtomically(o.out, [&](std::ostream& out) { out << urdf; });
+  writeOutputFile(o.out, [&](std::ostream& out) { out << urdf; });
   if (o.json) {
     printJson({{"morphology", o.morphology},
                {"out", o.out},

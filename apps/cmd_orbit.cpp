@@ -34,6 +34,7 @@ void writeCsv(std::ostream& out, const periodic::HoverOrbit& orbit, const period
 }
 
 void run(const OrbitCli& o) {
+  if (!o.out.empty()) checkOutputPath("--out", o.out);
   const FlapModel model = loadModel(o.model);
   const auto progress = stderrProgress();
   OrbitRun r = solveOrbit(model, o, progress);
@@ -42,7 +43,7 @@ void run(const OrbitCli& o) {
     r.map->setAmplitude(orbit.U);
     const periodic::FlowResult sampled = r.map->run(orbit.x0, 1.0, true, 1);
     periodic::FlapVectorField field = r.map->getField();
-    writeFileAtomically(o.out, [&](std::ostream& out) { writeCsv(out, orbit, sampled, field); });
+    writeOutputFile(o.out, [&](std::ostream& out) { writeCsv(out, orbit, sampled, field); });
   }
   nlohmann::json j = orbitJson(orbit);
   j["model"] = o.model;

@@ -77,7 +77,7 @@ void run(ReportCli& c) {
   report::FigureResult figs;
   if (c.no_figures) {
     figs.warning = "figures not drawn: --no-figures";
-    writeFileAtomically(c.out + "/report_figures_data.json",
+    writeOutputFile(c.out + "/report_figures_data.json",
                         [&](std::ostream& s) { s << data.figure_data.dump(1) << "\n"; });
   } else {
     std::cerr << "report: figures" << std::endl;
@@ -97,11 +97,11 @@ void run(ReportCli& c) {
       figs.matplotlib_version.empty() ? "-" : figs.matplotlib_version;
 
   const report::Document doc = report::buildReportDocument(data.json, figs.drawn, figs.warning);
-  writeFileAtomically(c.out + "/report.json",
+  writeOutputFile(c.out + "/report.json",
                       [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });
-  writeFileAtomically(c.out + "/report.md",
+  writeOutputFile(c.out + "/report.md",
                       [&](std::ostream& s) { s << report::renderMarkdown(doc); });
-  writeFileAtomically(c.out + "/report.html",
+  writeOutputFile(c.out + "/report.html",
                       [&](std::ostream& s) { s << report::renderHtml(doc); });
 
   nlohmann::json summary;

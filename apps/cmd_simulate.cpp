@@ -70,6 +70,7 @@ void run(const SimulateOptions& o) {
     throw std::invalid_argument("--cycles must be > 0 (got " + std::to_string(o.cycles) + ")");
   if (o.init != "harmonic" && o.init != "rest")
     throw std::invalid_argument("--init must be 'harmonic' or 'rest' (got '" + o.init + "')");
+  if (!o.out.empty()) checkOutputPath("--out", o.out);
   BuildOptions bo;
   bo.fixed_joints = o.fix;
   double U = 0;
@@ -106,7 +107,7 @@ void run(const SimulateOptions& o) {
   progress.finish();
   std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
             << std::setprecision(3) << wall << " s wall time\n";
-  if (!o.out.empty()) writeFileAtomically(o.out, [&](std::ostream& out) { writeCsv(out, r); });
+  if (!o.out.empty()) writeOutputFile(o.out, [&](std::ostream& out) { writeCsv(out, r); });
 
   const double U_used = model.getInput(model.getDefaultState()).amplitude;
   const CycleSummary* last = r.cycles.empty() ? nullptr : &r.cycles.back();

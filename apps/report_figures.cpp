@@ -68,7 +68,7 @@ FigureResult drawFigures(const FigureRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   FigureResult r;
   const std::string data = request.out_dir + "/report_figures_data.json";
-  writeFileAtomically(data, [&](std::ostream& o) { o << request.data.dump(1) << "\n"; });
+  writeOutputFile(data, [&](std::ostream& o) { o << request.data.dump(1) << "\n"; });
   auto done = [&] {
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;

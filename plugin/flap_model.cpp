@@ -137,6 +137,9 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
   std::vector<const JointDescription*> order;
   std::function<void(const std::string&)> visit = [&](const std::string& link) {
     for (const JointDescription* j : children[link]) {
+      // A description built in code skips the parser's tree checks: a joint met twice is a cycle.
+      if (order.size() >= desc.joints.size())
+        throw ModelError(file, "joint " + quote(j->name), "closes a cycle in the link tree");
       order.push_back(j);
       visit(j->child);
     }

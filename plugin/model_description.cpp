@@ -263,8 +263,44 @@ bool isOneDof(JointType t) {
   return t == JointType::Revolute || t == JointType::Continuous || t == JointType::Prismatic;
 }
 
+/// The joints on the path from `link` up to the root (the parser has refused cycles).
+std::set<std::string> findJointsAbove(const ModelDescription& d, const std::string& link) {
+  std::set<std::string> above;
+  for (const JointDescription* j = d.findJointByChild(link); j; j = d.findJointByChild(j->parent))
+    if (!above.insert(j->name).second) break;
+  return above;
+}
+
+/// A wing's flap and pitch joints must carry its link (be its ancestors, the flap inboard of
+/// the pitch), and no two wings may share one: otherwise the flap angle would not move the wing.
+void checkWingJoints(const ModelDescription& d, const WingDescription& w, const std::string& label,
+                     std::map<std::string, std::string>& owner) {
+  const std::set<std::string> above = findJointsAbove(d, w.link);
+  const std::pair<const std::string*, const char*> joints[] = {{&w.flap_joint, "flap_joint"},
+                                                               {&w.pitch_joint, "pitch_joint"}};
+  for (const auto& [joint, attr] : joints) {
+    if (joint->empty()) continue;
+    if (!above.count(*joint))
+      throw ModelError(d.file, label + " attribute " + attr,
+                       "joint " + quote(*joint) + " does not carry the wing's link " +
+                           quote(w.link) + " (it is not on the path from the link to the root)");
+    const auto [it, fresh] =
+        owner.emplace(*joint, std::string("the ") + attr + " of wing " + quote(w.name));
+    if (!fresh)
+      throw ModelError(d.file, label + " attribute " + attr,
+                       "joint " + quote(*joint) + " is already " + it->second +
+                           ": each wing needs its own joints");
+  }
+  if (!w.pitch_joint.empty() &&
+      findJointsAbove(d, d.findJoint(w.flap_joint)->child).count(w.pitch_joint))
+    throw ModelError(d.file, label + " attribute pitch_joint",
+                     "joint " + quote(w.pitch_joint) + " lies inboard of the flap joint " +
+                         quote(w.flap_joint) + ": the pitch joint must be outboard of the flap");
+}
+
 void checkExtensionAgainstTree(ModelDescription& d) {
   std::set<std::string> names;
+  std::map<std::string, std::string> joint_owner;
   for (const auto& w : d.wings) {
     const std::string label = "<flapbody:wing name='" + w.name + "'>";
     if (!names.insert(w.name).second) throw ModelError(d.file, label, "duplicate wing name");
@@ -280,6 +316,7 @@ void checkExtensionAgainstTree(ModelDescription& d) {
     };
     check1(w.flap_joint, "flap_joint");
     if (!w.pitch_joint.empty()) check1(w.pitch_joint, "pitch_joint");
+    checkWingJoints(d, w, label, joint_owner);
     if (w.schedule == PitchSchedule::Reversal) {
       const JointDescription* pj = d.findJoint(w.pitch_joint);
       if (pj->type == JointType::Prismatic)
@@ -303,6 +340,82 @@ void checkExtensionAgainstTree(ModelDescription& d) {
                      "missing: a model with wings needs the stroke (frequency, alpha_m_deg)");
 }
 
+/// The link names, each once (throws naming the element otherwise).
+std::set<std::string> readLinkNames(const std::string& file, const tinyxml2::XMLElement* robot) {
+  std::set<std::string> link_names;
+  for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const char* n = l->Attribute("name");
+    if (!n)
+      throw ModelError(file, "<link> (line " + std::to_string(l->GetLineNum()) + ")",
+                       "has no name");
+    if (!link_names.insert(n).second) throw ModelError(file, "link " + quote(n), "defined twice");
+  }
+  return link_names;
+}
+
+/// A tree needs one parent joint per link and no way back to a link from its descendants:
+/// follows each link's parents up to the root, refusing a revisit (the cycle, named).
+void checkNoCycle(const std::string& file, const std::map<std::string, std::string>& parent_of,
+                  const std::map<std::string, std::string>& joint_to) {
+  for (const auto& [start, unused] : parent_of) {
+    std::vector<std::string> path{start};
+    std::set<std::string> seen{start};
+    for (auto it = parent_of.find(start); it != parent_of.end(); it = parent_of.find(it->second)) {
+      if (!seen.insert(it->second).second) {
+        std::string chain = quote(it->second);
+        for (auto p = path.rbegin(); p != path.rend(); ++p) chain += " <- " + quote(*p);
+        throw ModelError(file, "joint " + quote(joint_to.at(start)),
+                         "closes a cycle in the link tree (" + chain + "): a URDF must be a tree");
+      }
+      path.push_back(it->second);
+    }
+  }
+}
+
+/// Joints in file order, after checking names, types, links, limits, one parent per link and
+/// the absence of cycles.
+std::vector<std::string> checkLinksAndJoints(const std::string& file,
+                                             const tinyxml2::XMLElement* robot) {
+  const std::set<std::string> link_names = readLinkNames(file, robot);
+  std::vector<std::string> joint_order;
+  std::set<std::string> joint_names;
+  std::map<std::string, std::string> parent_of, joint_to;  // child link -> parent link, joint
+  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* n = j->Attribute("name");
+    const std::string where =
+        "joint " + quote(n ? n : "?") + " (line " + std::to_string(j->GetLineNum()) + ")";
+    if (!n) throw ModelError(file, where, "has no name");
+    if (!joint_names.insert(n).second) throw ModelError(file, where, "defined twice");
+    const char* type = j->Attribute("type");
+    if (!type) throw ModelError(file, where, "has no type");
+    std::string ends[2];
+    for (int k = 0; k < 2; ++k) {
+      const char* tag = k == 0 ? "parent" : "child";
+      const auto* e = j->FirstChildElement(tag);
+      const char* ln = e ? e->Attribute("link") : nullptr;
+      if (!ln) throw ModelError(file, where, std::string("has no <") + tag + " link=...>");
+      if (!link_names.count(ln))
+        throw ModelError(file, where, std::string(tag) + " link " + quote(ln) + " does not exist");
+      ends[k] = ln;
+    }
+    if (ends[0] == ends[1])
+      throw ModelError(file, where, "joins link " + quote(ends[0]) + " to itself");
+    if (parent_of.count(ends[1]))
+      throw ModelError(file, where,
+                       "child link " + quote(ends[1]) + " already has the parent joint " +
+                           quote(joint_to[ends[1]]) + ": a link has one parent in a tree");
+    parent_of[ends[1]] = ends[0];
+    joint_to[ends[1]] = n;
+    const std::string t = type;
+    if ((t == "revolute" || t == "prismatic") && !j->FirstChildElement("limit"))
+      throw ModelError(file, where,
+                       "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
+    joint_order.push_back(n);
+  }
+  checkNoCycle(file, parent_of, joint_to);
+  return joint_order;
+}
+
 }  // namespace
 
 ModelDescription parseModelString(const std::string& xml, const std::string& file) {
@@ -317,36 +430,8 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
   if (!robot) throw ModelError(file, "<robot>", "missing root element");
 
   // Our own structural checks first, so that messages name the element (urdfdom logs
-  // its reasons through console_bridge and only returns null).
-  std::set<std::string> link_names;
-  for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
-    const char* n = l->Attribute("name");
-    if (!n)
-      throw ModelError(file, "<link> (line " + std::to_string(l->GetLineNum()) + ")",
-                       "has no name");
-    if (!link_names.insert(n).second) throw ModelError(file, "link " + quote(n), "defined twice");
-  }
-  std::vector<std::string> joint_order;
-  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const char* n = j->Attribute("name");
-    const std::string where =
-        "joint " + quote(n ? n : "?") + " (line " + std::to_string(j->GetLineNum()) + ")";
-    if (!n) throw ModelError(file, where, "has no name");
-    const char* type = j->Attribute("type");
-    if (!type) throw ModelError(file, where, "has no type");
-    for (const char* tag : {"parent", "child"}) {
-      const auto* e = j->FirstChildElement(tag);
-      const char* ln = e ? e->Attribute("link") : nullptr;
-      if (!ln) throw ModelError(file, where, std::string("has no <") + tag + " link=...>");
-      if (!link_names.count(ln))
-        throw ModelError(file, where, std::string(tag) + " link " + quote(ln) + " does not exist");
-    }
-    const std::string t = type;
-    if ((t == "revolute" || t == "prismatic") && !j->FirstChildElement("limit"))
-      throw ModelError(file, where,
-                       "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
-    joint_order.push_back(n);
-  }
+  // its reasons through console_bridge and only returns null, and walks a cyclic tree forever).
+  const std::vector<std::string> joint_order = checkLinksAndJoints(file, robot);
 
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model)
@@ -439,11 +524,23 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
 }
 
 ModelDescription readModelFile(const std::string& path) {
+  // A bound on what is read, so that a device (/dev/urandom) or a huge file fails quickly
+  // instead of filling memory: the largest model files are a few hundred kB.
+  constexpr std::streamsize kMaxModelBytes = 64 << 20;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, "file", "cannot be opened");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseModelString(ss.str(), path);
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+    if (static_cast<std::streamsize>(text.size()) > kMaxModelBytes)
+      throw ModelError(path, "file",
+                       "is larger than " + std::to_string(kMaxModelBytes >> 20) +
+                           " MiB (or a device that never ends): not a model file");
+  }
+  if (text.find('\0') != std::string::npos)
+    throw ModelError(path, "file", "contains a NUL byte: binary data, not a model file");
+  return parseModelString(text, path);
 }
 
 }  // namespace flapbody

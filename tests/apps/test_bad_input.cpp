@@ -89,7 +89,7 @@ bool mentionsNumber(const std::string& msg, double value) {
   return false;
 }
 
-/// Output files of one run: `out` itself and any `out`.tmp.* (writeFileAtomically).
+/// Output files of one run: `out` itself and any `out`.tmp.* (apps/output_file.h).
 std::vector<std::string> leftovers(const std::string& out) {
   std::vector<std::string> found;
   const fs::path p(out);
@@ -242,6 +242,75 @@ TEST(bad_input, BadModelR2HatTooLargeForPositiveBetaParameters) {
                   "length=\"0.051900000000000002\" area=\"0.00094780000000000005\" r1_hat=\"0.44\" "
                   "r2_hat=\"0.7\""));
   expectSimulateRejects(model, {{"<flapbody:wing name='left'>", "r2_hat", "Beta"}, {0.7}});
+}
+
+/// A joint appended to the hawkmoth before its extension elements.
+std::string withExtraJoint(const std::string& joint_xml) {
+  std::string text = hawkmothText();
+  const size_t p = text.find("<flapbody:");
+  if (p == std::string::npos) throw std::invalid_argument("no extension in the model");
+  return text.insert(p, joint_xml + "\n  ");
+}
+
+TEST(bad_input, BadModelCycleInTheLinkTree) {
+  // A fixed joint from a wing back to heave_link: urdfdom keeps the last parent and the tree
+  // walk never ends (it was a stack overflow); the joint and the cycle are named instead.
+  const std::string model =
+      writeModel(withExtraJoint("<joint name=\"loop\" type=\"fixed\"><parent link=\"wing_left\"/>"
+                                "<child link=\"heave_link\"/></joint>"));
+  expectSimulateRejects(model, {{"joint 'loop'", "heave_link", "parent"}, {}});
+}
+
+TEST(bad_input, BadModelCycleDetachedFromTheRoot) {
+  // Two extra links that are each other's parent: every link has one parent, yet no root.
+  std::string text = withExtraJoint(
+      "<link name=\"a\"/><link name=\"b\"/>"
+      "<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+      "<joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>");
+  expectSimulateRejects(writeModel(text), {{"cycle", "'a'", "'b'"}, {}});
+}
+
+TEST(bad_input, BadModelJointJoinsALinkToItself) {
+  const std::string model =
+      writeModel(withExtraJoint("<joint name=\"self\" type=\"fixed\"><parent link=\"body\"/>"
+                                "<child link=\"body\"/></joint>"));
+  expectSimulateRejects(model, {{"joint 'self'", "itself"}, {}});
+}
+
+TEST(bad_input, BadModelJointDefinedTwice) {
+  const std::string model = writeModel(withExtraJoint(
+      "<link name=\"extra\"/><joint name=\"heave\" type=\"fixed\"><parent link=\"body\"/>"
+      "<child link=\"extra\"/></joint>"));
+  expectSimulateRejects(model, {{"joint 'heave'", "defined twice"}, {}});
+}
+
+TEST(bad_input, BadModelWingWhoseFlapJointDoesNotCarryIt) {
+  // The left wing names the right wing's flap joint: flapping it would not move the wing.
+  const std::string model =
+      writeModel(replaceOnce(hawkmothText(), "link=\"wing_left\" flap_joint=\"flap_left\"",
+                             "link=\"wing_left\" flap_joint=\"flap_right\""));
+  expectSimulateRejects(model, {{"<flapbody:wing name='left'>", "flap_joint", "flap_right",
+                                 "wing_left", "does not carry"},
+                                {}});
+}
+
+TEST(bad_input, BadModelTwoWingsOnOneJoint) {
+  // A third wing on the left wing's link and joints: two wings cannot share a flap joint.
+  std::string text = hawkmothText();
+  const size_t p = text.find("<flapbody:wing name=\"right\"");
+  ASSERT_NE(p, std::string::npos);
+  text.insert(p, "<flapbody:wing name=\"twin\" " + kLeftWingLength +
+                     " area=\"0.00094780000000000005\" r1_hat=\"0.44\" r2_hat=\"0.525\"/>\n  ");
+  expectSimulateRejects(writeModel(text),
+                        {{"<flapbody:wing name='twin'>", "flap_joint", "already", "'left'"}, {}});
+}
+
+TEST(bad_input, BadModelDeviceThatNeverEnds) {
+  // /dev/urandom as the model: read up to the size bound, then refused (it used to hang).
+  const RunResult r = runFlapbody("info /dev/urandom");
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_NE(r.status, -1) << r.err;
+  EXPECT_NE(r.err.find("/dev/urandom"), std::string::npos) << r.err;
 }
 
 TEST(bad_input, BadModelZeroJointAxis) {
