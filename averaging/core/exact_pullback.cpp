@@ -745,6 +745,24 @@ std::vector<double> windowBreakpoints(const std::vector<double>& breakpoints, do
   return sortUnique(out, tolerance);
 }
 
+/// Tolerance per unit time for the [average; mean drift] integrals (2n entries): relative to
+/// the period integral of |F| of each component, but not below that of the whole field in
+/// scaled units (the largest |F_j| / scale_j, times scale_i). Without the floor a component
+/// that vanishes by symmetry (the roll rate of a mirror-symmetric free flyer on its symmetric
+/// branches) is rounding noise whose level differences never meet a tolerance relative to
+/// themselves: every piece was bisected to max_depth (390k evaluations instead of 200).
+Eigen::VectorXd calcToleranceDensity(const Eigen::VectorXd& magnitude, const Eigen::VectorXd& scale,
+                                     double relative_tolerance, double multiplicity,
+                                     double period) {
+  const Eigen::Index n = scale.size();
+  Eigen::VectorXd floor(2 * n);
+  for (int half = 0; half < 2; ++half) {
+    const double scaled = magnitude.segment(half * n, n).cwiseQuotient(scale).maxCoeff();
+    floor.segment(half * n, n) = scale * scaled;
+  }
+  return relative_tolerance * multiplicity * magnitude.cwiseMax(floor) / period;
+}
+
 }  // namespace
 
 ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys,
@@ -752,6 +770,7 @@ ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys
                                              const ExactPullbackOptions& options) {
   SwitchedFlow flow(sys, x, options);
   const int n = sys.size();
+  const Eigen::VectorXd scale = flow.getSystem().scale;  // filled with ones if sys had none
   const double period = input.getPeriod();
   const auto [s_min, s_max] = calcPrimitiveRange(input, options.samples_per_harmonic);
   const std::vector<double> levels = flow.calcCrossingLevels(s_min, s_max);
@@ -780,8 +799,8 @@ ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys
       wholes.push_back(quadrature.integrate(window[p], window[p + 1]));
       magnitude += wholes.back().absolute;
     }
-    // Tolerance per unit time: relative to the whole period's integral of |F|.
-    const Eigen::VectorXd density = options.relative_tolerance * multiplicity * magnitude / period;
+    const Eigen::VectorXd density =
+        calcToleranceDensity(magnitude, scale, options.relative_tolerance, multiplicity, period);
     for (int p = 0; p < result.pieces; ++p) {
       bool converged = true;
       quadrature.refine(window[p], window[p + 1], wholes[p], density, 1, value, error, converged);
@@ -848,7 +867,8 @@ ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys
       histories.push_back(std::move(history));
       magnitude += pieces.back().getSum().absolute;
     }
-    const Eigen::VectorXd density = options.relative_tolerance * multiplicity * magnitude / period;
+    const Eigen::VectorXd density =
+        calcToleranceDensity(magnitude, scale, options.relative_tolerance, multiplicity, period);
     auto isConverged = [&](const TanhSinhPiece& piece, const Eigen::VectorXd& d) {
       const double length = piece.getEnd() - piece.getBegin();
       for (Eigen::Index i = 0; i < d.size(); ++i) {

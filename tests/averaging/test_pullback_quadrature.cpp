@@ -133,3 +133,33 @@ TEST(PullbackQuadrature, GaussLegendreAgreesWithinBothEstimates) {
             a.average.error(1) + b.average.error(1) + kClosedFormRounding * exact);
   EXPECT_LT(b.quadrature_nodes, a.quadrature_nodes);
 }
+
+// A component that is rounding noise (the roll rate of a mirror-symmetric free flyer on a
+// symmetric branch: zero but for 1e-19 of scatter) must not drive the refinement: it is wanted
+// only to the tolerance of the whole field in scaled units. Here a second velocity carries
+// noise of size 1e-19 that changes with every node; the first keeps its closed form.
+TEST(PullbackQuadrature, RoundingNoiseInOneComponentDoesNotExhaustTheRule) {
+  fa::MechanicalPullbackSystem sys;
+  sys.nq = 1;
+  sys.nu = 2;
+  sys.breakpoint_u = {0};
+  sys.control_velocity = [](const Eigen::VectorXd&, const std::vector<int>&) {
+    return Eigen::Vector2d(1, 0);
+  };
+  sys.biased_drift = [](const Eigen::VectorXd& x, const std::vector<int>&) {
+    Eigen::VectorXd f(3);
+    const double noise = 1e-19 * std::sin(1e7 * x(1));  // scatter, no structure
+    f << x(1), std::sqrt(x(1) * x(1) + kOffset * kOffset), noise;
+    return f;
+  };
+  sys.scale = Eigen::VectorXd::Ones(3);
+  const fa::ExactPullbackResult r = fa::calcExactPullbackAverage(
+      sys, fa::PeriodicInput::makeCosine(kU, kOmega), Eigen::Vector3d(0, 0, 0), {});
+  const double exact = closedForm();
+  EXPECT_EQ(r.unconverged_pieces, 0);
+  EXPECT_LE(std::abs(r.average.value(1) - exact), r.average.error(1) + kClosedFormRounding * exact);
+  // The noise component is accurate to the field's tolerance, not to its own size.
+  EXPECT_LE(std::abs(r.average.value(2)), kRelativeTolerance * exact);
+  // The same few levels as without the noisy component, not 2^max_depth bisections.
+  EXPECT_LT(r.quadrature_nodes, 500);
+}
