@@ -44,7 +44,7 @@ void run(const FloquetCli& o) {
     }
   }
   nlohmann::json j = orbitJson(r.orbit);
-  j.update(floquetJson(f, r.orbit));
+  j.update(floquetJson(f, r.orbit, model.getStructure()));
   j["model"] = o.model;
   j["U_guess_source"] = r.U_guess_source;
   j["comparison"] = comparisonJson(comparison, f);

@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "apps/app_common.h"
+#include "apps/structure_output.h"
 #include "plugin/hover_figures.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::app {
 
@@ -61,7 +63,8 @@ void run(const InfoOptions& o) {
                            {"child", jd.child},
                            {"axis", jd.axis}});
   j["actuated"] = model.getActuatedNames();
-  j["m_v"] = h.m_v;
+  j["m_v"] = model.getTotalMass();
+  j["structure"] = structureJson(model, model.getStructure());
   j["wings"] = nlohmann::json::array();
   for (int w = 0; w < model.getNumWings(); ++w) {
     const WingInfo& wi = model.getWing(w);
@@ -101,16 +104,20 @@ void run(const InfoOptions& o) {
         << " kg  Ixx Iyy Izz = " << I[0] << " " << I[1] << " " << I[2] << "  Ixy Ixz Iyz = " << I[3]
         << " " << I[4] << " " << I[5] << "\n";
   }
-  out << "vehicle mass m_v = " << h.m_v << " kg\n";
+  out << "vehicle mass m_v = " << model.getTotalMass() << " kg\n";
+  printStructure(out, model, model.getStructure());
   if (h.available) {
-    out << "wings (both): I_11 = " << h.I_11 << " m^3, I_21 = " << h.I_21
-        << " m^4, I_31 = " << h.I_31 << " m^5\n";
+    out << "wings ("
+        << (model.getNumWings() == 2 ? std::string("both")
+                                     : "all " + std::to_string(model.getNumWings()))
+        << "): I_11 = " << h.I_11 << " m^3, I_21 = " << h.I_21 << " m^4, I_31 = " << h.I_31
+        << " m^5\n";
     out << "lift slope C_La = " << h.lift_slope << " /rad (AR = " << h.aspect_ratio << ")\n";
     out << "flapping inertia I_F = " << h.I_F
         << " kg m^2 (model; lumped plate I_x sin^2 + I_z cos^2 = " << h.I_F_lumped << ")\n";
     out << "k_L = " << h.k_L << " /rad^2 at alpha_m = " << h.alpha_m * 180 / M_PI << " deg\n";
-    out << "eq. 19 trim: U = " << h.U_trim_eq19 << " N m per wing (" << h.U_trim_eq19_total
-        << " N m total, the paper's U)\n";
+    out << "eq. 19 trim: U = " << h.U_trim_eq19 << " N m per actuated joint ("
+        << h.U_trim_eq19_total << " N m total, the paper's U)\n";
     out << "predicted flapping-rate amplitude sqrt(2g/k_L) = " << h.flap_rate_amplitude
         << " rad/s, flapping amplitude " << h.flap_amplitude * 180 / M_PI << " deg at "
         << d.stroke->frequency << " Hz\n";

@@ -6,6 +6,7 @@
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
 #include "averaging/adapter/averaged_hover.h"
+#include "averaging/adapter/mirror_coordinates.h"
 #include "averaging/core/symmetric_coordinates.h"
 #include "plugin/hover_figures.h"
 #include "plugin/model_error.h"
@@ -127,7 +128,8 @@ nlohmann::json pairs(const std::vector<std::complex<double>>& v) {
 
 }  // namespace
 
-nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit) {
+nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit,
+                           const ModelStructure& structure) {
   const auto& a = f.analysis;
   nlohmann::json j;
   std::vector<std::complex<double>> mu, ex;
@@ -178,25 +180,18 @@ nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::Hove
     }
     j["A_floquet_error"] = toJson(A_error);
     j["A_floquet_residual"] = a.logarithm.residual;
-    // The paper's 6 symmetric coordinates for a mirror-symmetric two-wing heave/pitch model.
-    const auto& st = orbit.structure;
-    const int n = static_cast<int>(orbit.x0.size());
-    if (st.mirror_symmetric && n == 8 && st.cyclic.size() == 1) {
-      const int nq = 4;
-      std::vector<int> others;
-      for (int i = 0; i < nq; ++i)
-        if (i != st.flap_left && i != st.flap_right) others.push_back(i);
-      const int z = others[0], th = others[1];
-      const auto spec =
-          averaging::makePaperSymmetricCoordinates(n, z, st.flap_left, st.flap_right, th, nq + z,
-                                                   nq + st.flap_left, nq + st.flap_right, nq + th);
-      const auto d = averaging::decomposeSymmetric({a.logarithm.A, A_error}, spec);
+    // Symmetric coordinates where the model's mirror is verified (named by role).
+    const averaging::MirrorCoordinates mirror = averaging::findMirrorCoordinates(structure);
+    if (mirror.available) {
+      const auto d = averaging::decomposeSymmetric({a.logarithm.A, A_error}, mirror.spec);
       j["symmetric_names"] =
           std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
       j["A_floquet_symmetric"] = toJson(d.symmetric_block.value);
       j["A_floquet_symmetric_error"] = toJson(d.symmetric_block.error);
       j["A_floquet_antisymmetric"] = toJson(d.antisymmetric_block.value);
       j["symmetric_coupling_relative"] = d.coupling_relative;
+    } else {
+      j["symmetric_note"] = mirror.note;
     }
   } else {
     j["A_floquet"] = nullptr;

@@ -18,6 +18,7 @@
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
 #include "plugin/flap_model.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::app {
 
@@ -53,6 +54,7 @@ periodic::HoverFloquet analyzeFloquet(OrbitRun& run, const PeriodicCliOptions& o
                                       const std::function<void(const std::string&)>& progress);
 
 nlohmann::json orbitJson(const periodic::HoverOrbit& orbit);
-nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit);
+nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit,
+                           const ModelStructure& structure);
 
 }  // namespace flapbody::app

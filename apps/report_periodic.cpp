@@ -17,7 +17,7 @@ FloquetSection calcFloquetSection(const FlapModel& model, const std::string& pat
   OrbitRun r = solveOrbit(model, o, quiet);
   const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
   s.json = orbitJson(r.orbit);
-  s.json.update(floquetJson(f, r.orbit));
+  s.json.update(floquetJson(f, r.orbit, model.getStructure()));
   s.json["model"] = path;
   s.json["U_guess_source"] = r.U_guess_source;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -36,7 +36,7 @@ AlphaSweep calcFloquetAlphaSweep(const ModelDescription& description,
         const std::function<void(const std::string&)> quiet;
         OrbitRun r = solveOrbit(model, o, quiet);
         const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
-        const nlohmann::json j = floquetJson(f, r.orbit);
+        const nlohmann::json j = floquetJson(f, r.orbit, model.getStructure());
         if (!j.contains("A_floquet_symmetric"))
           throw std::runtime_error(j.contains("A_floquet_note")
                                        ? j["A_floquet_note"].get<std::string>()

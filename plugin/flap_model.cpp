@@ -3,10 +3,13 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
 
 #include "plugin/model_error.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody {
 
@@ -31,6 +34,8 @@ struct FlapModel::Impl {
   const InputTorqueImpl* input = nullptr;
   const QuasiSteadyAeroImpl* aero = nullptr;
   double total_mass = 0;
+  std::once_flag structure_once;
+  std::unique_ptr<const ModelStructure> structure;
 
   Impl() = default;
   Impl(const Impl&) = delete;
@@ -485,5 +490,12 @@ const AeroSpeedSettings& FlapModel::getAeroSpeedModel(const sb::State& s) const 
 double FlapModel::getAirDensity() const { return impl_->description.environment.air_density; }
 double FlapModel::getGravity() const { return impl_->description.environment.gravity; }
 double FlapModel::getTotalMass() const { return impl_->total_mass; }
+
+const ModelStructure& FlapModel::getStructure() const {
+  std::call_once(impl_->structure_once, [this] {
+    impl_->structure = std::make_unique<const ModelStructure>(calcModelStructure(*this));
+  });
+  return *impl_->structure;
+}
 
 }  // namespace flapbody

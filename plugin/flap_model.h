@@ -32,6 +32,8 @@
 
 namespace flapbody {
 
+struct ModelStructure;  // plugin/model_structure.h
+
 struct BuildOptions {
   std::vector<std::string> fixed_joints;  ///< joints held at q = 0 (e.g. the body, tethered)
   bool with_aerodynamics = true;          ///< false: no aerodynamic force element (benchmarks)
@@ -109,6 +111,12 @@ class FlapModel {
   double getAirDensity() const;
   double getGravity() const;
   double getTotalMass() const;  ///< m_v: all links
+
+  // ---- structure ----
+  /// The detected structure (plugin/model_structure.h: roles, cyclic coordinates, mirror,
+  /// switches, scales), found on the first call (a few ms) and shared by every copy of this
+  /// handle. Thread-safe.
+  const ModelStructure& getStructure() const;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "averaging/adapter/mirror_coordinates.h"
 #include "plugin/hover_figures.h"
 #include "plugin/model_error.h"
 
@@ -219,22 +220,12 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
     out.terms = calcExactTermJacobians(avg, x, out.stability.jacobian, so.derivative);
   }
 
-  // The paper's symmetric coordinates for a two-wing model with heave and pitch.
-  const std::vector<int> wings = getSwitchWings(model);
-  if (sys.switch_u.size() == 2 && sys.nq == 4 && sys.nu == 4) {
-    std::vector<int> flap_q;
-    for (int u : sys.switch_u) flap_q.push_back(u);  // flap q has the same index as its u
-    std::vector<int> others;
-    for (int i = 0; i < sys.nq; ++i)
-      if (i != flap_q[0] && i != flap_q[1]) others.push_back(i);
-    const int z = others[0], th = others[1], nq = sys.nq;
-    const SymmetricCoordinateSpec spec = makePaperSymmetricCoordinates(
-        sys.size(), z, flap_q[0], flap_q[1], th, nq + z, nq + flap_q[0], nq + flap_q[1], nq + th);
-    out.symmetric = decomposeSymmetric(out.stability.jacobian, spec, so);
+  // Symmetric coordinates only where the model's mirror is verified (plugin/model_structure.h).
+  const MirrorCoordinates mirror = findMirrorCoordinates(model.getStructure());
+  out.symmetric_note = mirror.note;
+  if (mirror.available) {
+    out.symmetric = decomposeSymmetric(out.stability.jacobian, mirror.spec, so);
     out.has_symmetric = true;
-  } else {
-    out.symmetric_note =
-        "the paper's 6 symmetric coordinates need two switching wings and two body positions";
   }
   out.system_evaluations = out.trim.system_evaluations + avg.getSystemEvaluations();
   return out;

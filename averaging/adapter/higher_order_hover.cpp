@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "averaging/adapter/mirror_coordinates.h"
 #include "plugin/model_error.h"
 
 namespace flapbody::averaging {
@@ -220,19 +221,12 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   MatrixEstimate cumulative;
   cumulative.value = Eigen::MatrixXd::Zero(sys.size(), sys.size());
   cumulative.error = Eigen::MatrixXd::Zero(sys.size(), sys.size());
-  const bool symmetric_model = sys.switch_u.size() == 2 && sys.nq == 4 && sys.nu == 4;
-  SymmetricCoordinateSpec spec;
-  if (symmetric_model) {
-    std::vector<int> others;
-    for (int i = 0; i < sys.nq; ++i)
-      if (i != sys.switch_u[0] && i != sys.switch_u[1]) others.push_back(i);
-    const int z = others[0], th = others[1], nq = sys.nq, l = sys.switch_u[0], r = sys.switch_u[1];
-    spec = makePaperSymmetricCoordinates(sys.size(), z, l, r, th, nq + z, nq + l, nq + r, nq + th);
-    out.has_symmetric = true;
-  } else {
-    out.symmetric_note =
-        "the paper's 6 symmetric coordinates need two switching wings and two body positions";
-  }
+  // Symmetric coordinates only where the model's mirror is verified (plugin/model_structure.h).
+  const MirrorCoordinates mirror = findMirrorCoordinates(model.getStructure());
+  const bool symmetric_model = mirror.available;
+  const SymmetricCoordinateSpec& spec = mirror.spec;
+  out.has_symmetric = mirror.available;
+  out.symmetric_note = mirror.note;
   for (int k = 0; k < order; ++k) {
     cumulative.value += out.analysis.jacobian[k].value;
     cumulative.error += out.analysis.jacobian[k].error;

@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "plugin/hover_figures.h"
+#include "plugin/model_structure.h"
 #include "plugin/state_derivative.h"
 
 namespace flapbody::averaging {
@@ -14,40 +14,6 @@ namespace flapbody::averaging {
 namespace sb = SimTK;  // never `using namespace SimTK` where Eigen is visible
 
 namespace {
-
-/// Position of system index `i` in `list`, or -1.
-int indexIn(const std::vector<int>& list, int i) {
-  const auto it = std::find(list.begin(), list.end(), i);
-  return it == list.end() ? -1 : static_cast<int>(it - list.begin());
-}
-
-/// Which system q and u indices are translations (m, m/s) rather than angles.
-void findTranslations(const FlapModel& model, std::set<int>& q_translation,
-                      std::set<int>& u_translation) {
-  const sb::State& s = model.getDefaultState();
-  for (const JointDescription& j : model.getDescription().joints) {
-    std::vector<int> offsets;  // translational mobilities of the joint, in q (= u) order
-    switch (j.type) {
-      case JointType::Prismatic:
-        offsets = {0};
-        break;
-      case JointType::Planar:
-        offsets = {1, 2};
-        break;  // (rot, x, y)
-      case JointType::Floating:
-        offsets = {3, 4, 5};
-        break;  // (rx, ry, rz, x, y, z), u = q-dot
-      default:
-        break;
-    }
-    if (offsets.empty()) continue;
-    const sb::MobilizedBody& mb = model.getMatter().getMobilizedBody(model.findMobilizer(j.name));
-    for (int k : offsets) {
-      q_translation.insert(mb.getFirstQIndex(s) + k);
-      u_translation.insert(mb.getFirstUIndex(s) + k);
-    }
-  }
-}
 
 /// The State and bookkeeping behind evaluate().
 struct Evaluator {
@@ -81,24 +47,10 @@ struct Evaluator {
 std::vector<int> getSwitchWings(const FlapModel& model) { return getReversalWings(model); }
 
 SimbodyScales getScales(const FlapModel& model, const SimbodySystemOptions& options) {
+  const ModelStructure& st = model.getStructure();
   SimbodyScales scales;
-  double longest_wing = 0;
-  for (int w = 0; w < model.getNumWings(); ++w)
-    longest_wing = std::max(longest_wing, model.getWing(w).description->length);
-  scales.length =
-      options.length_scale > 0 ? options.length_scale : (longest_wing > 0 ? longest_wing : 1.0);
-  if (options.rate_scale > 0) {
-    scales.rate = options.rate_scale;
-  } else {
-    const HoverFigures h = calcHoverFigures(model);
-    const double g = model.getGravity();
-    if (h.available && std::isfinite(h.flap_rate_amplitude) && h.flap_rate_amplitude > 0)
-      scales.rate = h.flap_rate_amplitude;
-    else if (g > 0)
-      scales.rate = std::sqrt(g / scales.length);
-    else
-      scales.rate = 1;
-  }
+  scales.length = options.length_scale > 0 ? options.length_scale : st.length_scale;
+  scales.rate = options.rate_scale > 0 ? options.rate_scale : st.rate_scale;
   return scales;
 }
 
@@ -114,26 +66,17 @@ SwitchedMechanicalSystem makeSwitchedSystem(const FlapModel& model,
   model.updInput(ev->state).override_active = true;
   model.getSystem().realize(ev->state, sb::Stage::Acceleration);
 
+  // Indices, units and scales from the model's structure (plugin/model_structure.h).
+  const ModelStructure& st = model.getStructure();
   SwitchedMechanicalSystem sys;
-  const std::vector<int>& free_q = model.getFreeQIndices();
-  const std::vector<int>& free_u = model.getFreeUIndices();
-  sys.nq = model.getNumFreeQ();
-  sys.nu = model.getNumFreeU();
+  sys.nq = st.nq;
+  sys.nu = st.nu;
   sys.names = model.getStateNames();
-  for (int w : ev->switch_wing) sys.switch_u.push_back(indexIn(free_u, model.getWing(w).flap_u));
-  for (sb::MobilizedBodyIndex ix : model.getActuated()) {
-    const int u = model.getMatter().getMobilizedBody(ix).getFirstUIndex(ev->state);
-    const int k = indexIn(free_u, u);
-    if (k >= 0) sys.actuated_u.push_back(k);
-  }
-
+  for (const SwitchStructure& sw : st.switches) sys.switch_u.push_back(sw.flap_u - st.nq);
+  for (const ActuatedStructure& a : st.actuated)
+    if (a.u >= 0) sys.actuated_u.push_back(a.u - st.nq);
   const SimbodyScales ref = getScales(model, options);
-  std::set<int> q_translation, u_translation;
-  findTranslations(model, q_translation, u_translation);
-  sys.scale.resize(sys.size());
-  for (int i = 0; i < sys.nq; ++i) sys.scale[i] = q_translation.count(free_q[i]) ? ref.length : 1.0;
-  for (int i = 0; i < sys.nu; ++i)
-    sys.scale[sys.nq + i] = (u_translation.count(free_u[i]) ? ref.length : 1.0) * ref.rate;
+  sys.scale = st.calcScales(ref.length, ref.rate);
 
   sys.evaluate = [ev](const Eigen::VectorXd& x, const std::vector<int>& sigma, double tau,
                       SpeedModel speed_model) { return ev->evaluate(x, sigma, tau, speed_model); };

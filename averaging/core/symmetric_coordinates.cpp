@@ -65,24 +65,25 @@ SymmetricDecomposition decomposeSymmetric(const MatrixEstimate& a,
     int left;
     int right;  // < 0: single
     double sign;
+    double right_sign;  // the pair's orientation (MirrorCoordinate::right_sign)
   };
   std::vector<Row> rows;
   std::vector<int> count(n, 0);
   for (const MirrorCoordinate& c : spec.symmetric) {
     use(count, c.left, n, c.name);
     if (c.isPair()) use(count, c.right, n, c.name);
-    rows.push_back({c.name, c.left, c.isPair() ? c.right : -1, 1.0});
+    rows.push_back({c.name, c.left, c.isPair() ? c.right : -1, 1.0, double(c.right_sign)});
   }
   const int symmetric_count = static_cast<int>(rows.size());
   for (const MirrorCoordinate& c : spec.symmetric) {
     if (!c.isPair()) continue;
     rows.push_back({c.antisymmetric_name.empty() ? c.name + "_a" : c.antisymmetric_name, c.left,
-                    c.right, -1.0});
+                    c.right, -1.0, double(c.right_sign)});
   }
   for (const MirrorCoordinate& c : spec.antisymmetric) {
     require(!c.isPair(), "antisymmetric entries are single coordinates (" + c.name + ")");
     use(count, c.left, n, c.name);
-    rows.push_back({c.name, c.left, -1, -1.0});
+    rows.push_back({c.name, c.left, -1, -1.0, 1.0});
   }
   for (int i = 0; i < n; ++i) {
     require(count[i] == 1, "coordinate " + std::to_string(i) + " of x is used " +
@@ -107,9 +108,9 @@ SymmetricDecomposition decomposeSymmetric(const MatrixEstimate& a,
     } else {
       // y_s = (x_L + x_R)/2, y_a = (x_L - x_R)/2;  x_L = y_s + y_a, x_R = y_s - y_a.
       d.transform(k, r.left) = 0.5;
-      d.transform(k, r.right) = 0.5 * r.sign;
+      d.transform(k, r.right) = 0.5 * r.sign * r.right_sign;
       d.inverse_transform(r.left, k) = 1.0;
-      d.inverse_transform(r.right, k) = r.sign;
+      d.inverse_transform(r.right, k) = r.sign * r.right_sign;
       new_scale(k) = 0.5 * (scale(r.left) + scale(r.right));
     }
   }

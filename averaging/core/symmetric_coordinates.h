@@ -17,8 +17,8 @@
 // Entries of A_ss in terms of A (mirror-symmetric A: A_LL = A_RR, A_LR = A_RL):
 //   A_ss(phi, phi) = A_LL + A_LR (both wings),  A_ss(z, phi) = A_zL + A_zR = 2 A_zL,
 //   A_ss(phi, z) = (A_Lz + A_Rz) / 2 = A_Lz,    A_aa(phi_a, phi_a) = A_LL - A_LR.
-// The antisymmetric flap offset is neutral (no restoring moment on phi_L - phi_R): A_aa has a
-// zero eigenvalue, the second zero of A beside the height z; it is reported, not hidden.
+// Whether the antisymmetric flap offset phi_L - phi_R is neutral is a property of the model,
+// not of this decomposition: A_aa's eigenvalues say it (docs/FLOQUET.md measures it).
 // Error propagation: |T A T^-1 - T A_exact T^-1| <= |T| A_error |T^-1| entrywise.
 // Worked example (tests/averaging/test_stability.cpp, 8 states
 // x = [z, phi_L, phi_R, theta, w, phi-dot_L, phi-dot_R, theta-dot]):
@@ -43,6 +43,9 @@ struct MirrorCoordinate {
   int right = -1;
   /// Name of (x_L - x_R) / 2 for a pair; empty: name + "_a".
   std::string antisymmetric_name;
+  /// -1 where the mirror maps x_L to -x_R (axes of opposite sense): the pair's coordinates
+  /// are then (x_L - x_R) / 2 (symmetric) and (x_L + x_R) / 2 (antisymmetric).
+  int right_sign = 1;
   bool isPair() const { return right >= 0 && right != left; }
 };
 

@@ -2,59 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <stdexcept>
 
-#include "plugin/hover_figures.h"
+#include "plugin/model_structure.h"
 #include "plugin/state_derivative.h"
 
 namespace flapbody::periodic {
 
 namespace sb = SimTK;  // never `using namespace SimTK` where Eigen is visible
 
-namespace {
-
-int indexIn(const std::vector<int>& list, int i) {
-  const auto it = std::find(list.begin(), list.end(), i);
-  return it == list.end() ? -1 : static_cast<int>(it - list.begin());
-}
-
-/// System q indices of translational mobilities (m rather than rad); u indices equal q's
-/// offsets within a joint for the joints used here (prismatic, planar, floating: u = q-dot).
-void findTranslations(const FlapModel& model, std::set<int>& q_translation,
-                      std::set<int>& u_translation) {
-  const sb::State& s = model.getDefaultState();
-  for (const JointDescription& j : model.getDescription().joints) {
-    std::vector<int> offsets;
-    switch (j.type) {
-      case JointType::Prismatic:
-        offsets = {0};
-        break;
-      case JointType::Planar:
-        offsets = {1, 2};
-        break;
-      case JointType::Floating:
-        offsets = {3, 4, 5};
-        break;
-      default:
-        break;
-    }
-    if (offsets.empty()) continue;
-    const sb::MobilizedBody& mb = model.getMatter().getMobilizedBody(model.findMobilizer(j.name));
-    for (int k : offsets) {
-      q_translation.insert(mb.getFirstQIndex(s) + k);
-      u_translation.insert(mb.getFirstUIndex(s) + k);
-    }
-  }
-}
-
-}  // namespace
-
 struct FlapVectorField::Impl {
   FlapModel model;
   FlapFieldOptions options;
   sb::State state;
-  std::vector<int> free_q, free_u;
   std::vector<int> switch_wing, switch_x, switch_q, actuated_q;
   std::vector<std::string> names;
   Eigen::VectorXd scale;
@@ -87,8 +47,6 @@ FlapVectorField::FlapVectorField(const FlapModel& model, const FlapFieldOptions&
   m.model = model;
   m.options = options;
   m.state = model.getDefaultState();
-  m.free_q = model.getFreeQIndices();
-  m.free_u = model.getFreeUIndices();
   m.nq = model.getNumFreeQ();
   m.nu = model.getNumFreeU();
   m.names = model.getStateNames();
@@ -96,44 +54,19 @@ FlapVectorField::FlapVectorField(const FlapModel& model, const FlapFieldOptions&
   // The model's own schedule: no override (the averaging adapter's constant-input trick is
   // not wanted here), the physical strip speed (the default).
   model.updInput(m.state).override_active = false;
-  m.switch_wing = getReversalWings(model);
-  for (int w : m.switch_wing) {
-    const WingInfo& wing = model.getWing(w);
-    m.switch_x.push_back(m.nq + indexIn(m.free_u, wing.flap_u));
-    const int q = model.getMatter().getMobilizedBody(wing.flap_mobilizer).getFirstQIndex(m.state);
-    m.switch_q.push_back(indexIn(m.free_q, q));
+  // Indices and scales from the model's structure (plugin/model_structure.h).
+  const ModelStructure& st = model.getStructure();
+  for (const SwitchStructure& sw : st.switches) {
+    m.switch_wing.push_back(sw.wing);
+    m.switch_x.push_back(sw.flap_u);
+    m.switch_q.push_back(sw.flap_q);
   }
-  for (sb::MobilizedBodyIndex ix : model.getActuated()) {
-    const int q = model.getMatter().getMobilizedBody(ix).getFirstQIndex(m.state);
-    const int k = indexIn(m.free_q, q);
-    if (k >= 0) m.actuated_q.push_back(k);
-  }
+  for (const ActuatedStructure& a : st.actuated)
+    if (a.u >= 0) m.actuated_q.push_back(st.findPartner(a.u));
   model.getSystem().realize(m.state, sb::Stage::Acceleration);
-
-  // Scales (file comment).
-  double longest_wing = 0;
-  for (int w = 0; w < model.getNumWings(); ++w)
-    longest_wing = std::max(longest_wing, model.getWing(w).description->length);
-  const double L =
-      options.length_scale > 0 ? options.length_scale : (longest_wing > 0 ? longest_wing : 1.0);
-  double rate = 1;
-  if (options.rate_scale > 0) {
-    rate = options.rate_scale;
-  } else {
-    const HoverFigures h = calcHoverFigures(model);
-    const double g = model.getGravity();
-    if (h.available && std::isfinite(h.flap_rate_amplitude) && h.flap_rate_amplitude > 0)
-      rate = h.flap_rate_amplitude;
-    else if (g > 0)
-      rate = std::sqrt(g / L);
-  }
-  m.rate = rate;
-  std::set<int> q_translation, u_translation;
-  findTranslations(model, q_translation, u_translation);
-  m.scale.resize(m.nq + m.nu);
-  for (int i = 0; i < m.nq; ++i) m.scale[i] = q_translation.count(m.free_q[i]) ? L : 1.0;
-  for (int i = 0; i < m.nu; ++i)
-    m.scale[m.nq + i] = (u_translation.count(m.free_u[i]) ? L : 1.0) * rate;
+  m.rate = options.rate_scale > 0 ? options.rate_scale : st.rate_scale;
+  m.scale =
+      st.calcScales(options.length_scale > 0 ? options.length_scale : st.length_scale, m.rate);
 }
 
 const FlapModel& FlapVectorField::getModel() const { return impl_->model; }

@@ -14,14 +14,14 @@ std::vector<NeutralDirection> candidateNeutralDirections(const FlapVectorField& 
   auto cyclic = [&](int i) {
     return std::find(structure.cyclic.begin(), structure.cyclic.end(), i) != structure.cyclic.end();
   };
-  if (structure.mirror_symmetric && structure.flap_left >= 0 && structure.flap_right >= 0 &&
-      !(cyclic(structure.flap_left) && cyclic(structure.flap_right))) {
+  for (const auto& [left, right] : structure.flap_pairs) {
+    if (cyclic(left) && cyclic(right)) continue;
     Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
-    v[structure.flap_left] = 1;
-    v[structure.flap_right] = -1;
-    out.push_back({"antisymmetric flap offset " + field.getNames()[structure.flap_left] + " - " +
-                       field.getNames()[structure.flap_right],
-                   v});
+    v[left] = 1;
+    v[right] = -1;
+    out.push_back(
+        {"antisymmetric flap offset " + field.getNames()[left] + " - " + field.getNames()[right],
+         v});
   }
   return out;
 }

@@ -1,25 +1,20 @@
 #pragma once
-// What the model's structure says about its periodic orbits, found numerically from the vector
-// field (flap_vector_field.h), so that no model needs to declare it:
+// What the model's structure (plugin/model_structure.h, found once per model) says about its
+// periodic orbits, in the terms the shooting and the Floquet analysis use:
 //
-//  Cyclic coordinates: a free position q_i on which f does not depend (f(t, x + d e_i, sigma) =
-//    f(t, x, sigma) to rounding at a few test states, d = 0.37 of its scale): the heave z of the
-//    hawkmoth (uniform gravity and air, no ground), not a pendulum's angle. Shifting q_i maps
-//    orbits to orbits, so x(0)_i is not an unknown of the shooting; its net drift over a period
-//    is a condition (zero for hover) and e_i is a neutral direction of Phi (mu = 1).
+//  Cyclic coordinates: a free position q_i on which the field does not depend (the height of
+//    a hovering insect in uniform gravity and still air, not a pendulum's angle). Shifting q_i
+//    maps orbits to orbits, so x(0)_i is not an unknown of the shooting; its net drift over a
+//    period is a condition (zero for hover) and e_i is a neutral direction of Phi (mu = 1).
 //
-//  Mirror symmetry: a model with exactly two switched wings is mirror symmetric when the mirror
-//    M (swap the two wings' flap angles and flap rates, every other coordinate unchanged: the
-//    in-plane body coordinates of a heave/pitch model) commutes with the field at a few test
-//    states: f(t, M x, M sigma) = M f(t, x, sigma) to rounding. Then the symmetric subspace
-//    phi_L = phi_R, phi-dot_L = phi-dot_R is invariant and the hover orbit is solved there
-//    (ANALYSIS.md); the antisymmetric flap offset phi_L - phi_R is reported as a (candidate)
-//    neutral direction. Models whose mirror also reverses out-of-plane coordinates (roll, yaw,
-//    sway of a 3-D body) are not recognized: they are solved in the full state, which is
-//    correct, only slower (the note says so).
-//
-// The test states are deterministic (positions a fraction of their scales, velocities a
-// fraction of the rate scale, both branches of each switch), so the detection is reproducible.
+//  Mirror symmetry: where the model's mirror M (a signed permutation of x: wings swap, in-plane
+//    body coordinates stay, roll, yaw and sway reverse) is verified to commute with the field,
+//    the symmetric subspace M x = x is invariant and the hover orbit is solved there
+//    (coordinates y: one per pair, one per in-plane coordinate; reversed coordinates are zero
+//    on it). Each mirrored pair of flap angles gives a candidate neutral direction, the
+//    antisymmetric flap offset e_L - e_R, which the Floquet analysis checks (it is reported,
+//    not assumed). A model whose mirror is not verified is solved in the full state, and the
+//    note says why.
 #include <Eigen/Dense>
 #include <string>
 #include <utility>
@@ -33,19 +28,18 @@ struct OrbitStructure {
   int dimension = 0;        ///< n of x
   std::vector<int> cyclic;  ///< indices in x of the cyclic positions
   bool mirror_symmetric = false;
-  std::vector<std::pair<int, int>> mirror_pairs;  ///< (left, right) indices in x: flap q, flap u
-  std::string symmetry_note;                      ///< why not symmetric, or what was checked
+  std::string symmetry_note;  ///< what was checked, or why the full state is used
   /// Symmetric-subspace coordinates y (dimension n_s): x = expand y (n x n_s), y = restrict x
-  /// (n_s x n; picks the left member of each pair). Identity when not mirror symmetric.
+  /// (n_s x n; picks the first member of each pair). Identity when not mirror symmetric.
   Eigen::MatrixXd expand, restrict;
-  std::vector<std::string> reduced_names;  ///< n_s names (the left member's name for a pair)
-  /// Index in x of each flap angle of a mirror pair (left, right), or -1: for the neutral
-  /// antisymmetric flap offset e_L - e_R.
-  int flap_left = -1, flap_right = -1;
+  std::vector<std::string> reduced_names;  ///< n_s names (the first member's name for a pair)
+  /// Indices in x of the flap angles of each mirrored pair (first, second).
+  std::vector<std::pair<int, int>> flap_pairs;
   double detection_tolerance = 0;  ///< relative, on the scaled field differences
 };
 
-/// Detects the structure (file comment). Costs a few dozen field evaluations.
-OrbitStructure detectOrbitStructure(FlapVectorField& field);
+/// The orbit structure of the field's model (file comment). Costs nothing once the model's
+/// structure is known (FlapModel::getStructure).
+OrbitStructure detectOrbitStructure(const FlapVectorField& field);
 
 }  // namespace flapbody::periodic
