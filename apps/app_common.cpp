@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "plugin/model_description.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::app {
 
@@ -53,6 +54,10 @@ FlapModel loadModel(const std::string& path, const BuildOptions& options) {
   return FlapModel::build(readModelFile(path), options);
 }
 
+std::string describeInputUnit(const FlapModel& model) {
+  return model.getStructure().getInputUnit() + " per actuated joint";
+}
+
 bool parseAmplitude(const std::string& text, double& value) {
   if (text == "eq19") return true;
   try {
@@ -61,7 +66,7 @@ bool parseAmplitude(const std::string& text, double& value) {
     if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
   } catch (const std::exception&) {
     throw std::invalid_argument("--U: '" + text +
-                                "' is neither a number (N m per wing) nor 'eq19'");
+                                "' is neither a number (N m or N per actuated joint) nor 'eq19'");
   }
   return false;
 }

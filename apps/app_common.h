@@ -39,7 +39,10 @@ class Progress {
 /// Reads and builds a model; ModelError propagates (main turns it into exit status 1).
 FlapModel loadModel(const std::string& path, const BuildOptions& options = {});
 
-/// Parses "eq19" or a number for --U (per wing). Returns true for eq19.
+/// "N m per actuated joint" (or N for sliders): how U is stated in every text output.
+std::string describeInputUnit(const FlapModel& model);
+
+/// Parses "eq19" or a number for --U (per actuated joint). Returns true for eq19.
 bool parseAmplitude(const std::string& text, double& value);
 
 /// Sub-command registration (one file each).

@@ -15,7 +15,9 @@ void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U) {
   sub->add_option("--n", o.n, "smoothing parameter n [s] (implies --smoothing smoothed)")
       ->each([&o](const std::string&) { o.n_given = true; });
   sub->add_option("--at", o.at, "operating point: NAME=VALUE (positions by coordinate name)");
-  if (with_U) sub->add_option("--U", o.U, "evaluate at this U per wing [N m] instead of trimming");
+  if (with_U)
+    sub->add_option("--U", o.U,
+                    "evaluate at this U per actuated joint [N m or N] instead of trimming");
   sub->add_flag("--json", o.json, "print JSON");
 }
 

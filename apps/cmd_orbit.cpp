@@ -57,7 +57,7 @@ void run(const OrbitCli& o) {
   out << std::setprecision(6);
   out << "hover periodic orbit of " << o.model << " (T = " << orbit.period << " s, " << o.steps
       << " RK4 steps per period, reversals located)\n";
-  out << "U = " << orbit.U << " N m per wing"
+  out << "U = " << orbit.U << " " << describeInputUnit(model)
       << (orbit.trimmed ? " (trimmed for zero net drift; guess " : " (given or the model's; ")
       << orbit.U_guess << " from " << r.U_guess_source << ")\n";
   out << orbit.structure.symmetry_note << "\n";

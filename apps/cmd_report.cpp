@@ -78,7 +78,7 @@ void run(ReportCli& c) {
   if (c.no_figures) {
     figs.warning = "figures not drawn: --no-figures";
     writeOutputFile(c.out + "/report_figures_data.json",
-                        [&](std::ostream& s) { s << data.figure_data.dump(1) << "\n"; });
+                    [&](std::ostream& s) { s << data.figure_data.dump(1) << "\n"; });
   } else {
     std::cerr << "report: figures" << std::endl;
     figs = report::drawFigures({data.figure_data, c.out, c.python, c.script});
@@ -97,12 +97,9 @@ void run(ReportCli& c) {
       figs.matplotlib_version.empty() ? "-" : figs.matplotlib_version;
 
   const report::Document doc = report::buildReportDocument(data.json, figs.drawn, figs.warning);
-  writeOutputFile(c.out + "/report.json",
-                      [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });
-  writeOutputFile(c.out + "/report.md",
-                      [&](std::ostream& s) { s << report::renderMarkdown(doc); });
-  writeOutputFile(c.out + "/report.html",
-                      [&](std::ostream& s) { s << report::renderHtml(doc); });
+  writeOutputFile(c.out + "/report.json", [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });
+  writeOutputFile(c.out + "/report.md", [&](std::ostream& s) { s << report::renderMarkdown(doc); });
+  writeOutputFile(c.out + "/report.html", [&](std::ostream& s) { s << report::renderHtml(doc); });
 
   nlohmann::json summary;
   summary["out"] = c.out;
@@ -142,8 +139,8 @@ void registerReport(CLI::App& app) {
   sub->add_option("--jobs", c->options.jobs, "threads for the alpha_m sweeps (default 2)");
   sub->add_option("--at", c->options.at, "operating point: NAME=VALUE (as trim/stability --at)");
   sub->add_option("--perturb", c->options.perturbation,
-                  "perturbation of the perturbed hover, NAME=VALUE (default heave_dot=0.05 "
-                  "body_pitch=0.01)");
+                  "perturbation of the perturbed hover, NAME=VALUE (default: 0.05 m/s on the "
+                  "vertical rate, 0.01 rad on the body pitch, where the model has them)");
   sub->add_flag("--no-figures", c->no_figures, "do not run the figure script");
   sub->add_flag("--no-sweeps", c->no_sweeps, "skip the alpha_m sweeps (Figures 1 and 2)");
   sub->add_option("--python", c->python,

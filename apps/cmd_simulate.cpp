@@ -150,7 +150,7 @@ void run(const SimulateOptions& o) {
     for (const auto& f : o.fix) out << " " << f;
   }
   out << ")\n";
-  out << "input U = " << U_used << " N m per wing";
+  out << "input U = " << U_used << " " << describeInputUnit(model);
   if (h.available) out << " (eq. 19: " << h.U_trim_eq19 << ")";
   out << "\n";
   if (last) {
@@ -182,7 +182,8 @@ void registerSimulate(CLI::App& app) {
   sub->add_option("MODEL", o->model, "model file (URDF + flapbody extension)")->required();
   sub->add_option("--cycles", o->cycles, "duration in wingbeats")->required();
   sub->add_option("--U", o->amplitude,
-                  "input amplitude per wing [N m], or 'eq19' (the trim law; the default unless the "
+                  "input amplitude per actuated joint [N m, or N for a slider], or 'eq19' (the "
+                  "trim law; the default unless the "
                   "model gives <flapbody:stroke amplitude>)");
   sub->add_option("--init", o->init, "initial condition: harmonic (symmetric flap) or rest");
   sub->add_option("--fix", o->fix, "joints held at q = 0 (e.g. heave body_pitch: tethered)");

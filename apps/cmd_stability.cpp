@@ -87,9 +87,9 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   if (j.contains("n")) out << " n = " << j["n"].get<double>() << " s";
   if (j.contains("fields")) out << ", " << j["fields"].get<std::string>();
   out << "; operating point " << averaging::toString(op) << ")\n";
-  out << (h.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << h.trim.U
-      << " N m per wing (first order: " << h.first_order_trim.U << ", eq. 19: " << h.trim.U_eq19
-      << "), epsilon =";
+  out << (h.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << h.trim.U << " "
+      << describeInputUnit(model) << " (first order: " << h.first_order_trim.U
+      << ", eq. 19: " << h.trim.U_eq19 << "), epsilon =";
   for (double e : h.trim.epsilon) out << " " << e;
   out << (h.trim.epsilon.empty() ? " - (no switching joint)\n" : " rad\n");
   if (!h.balance_row.empty())
@@ -159,8 +159,8 @@ void run(const StabilityCli& o) {
   if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
   if (j.contains("n")) out << " n = " << a.trim.options.smoothing << " s";
   out << ")\n";
-  out << (a.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << a.trim.U
-      << " N m per wing (eq. 19: " << a.trim.U_eq19 << "), epsilon =";
+  out << (a.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << a.trim.U << " "
+      << describeInputUnit(model) << " (eq. 19: " << a.trim.U_eq19 << "), epsilon =";
   for (double e : a.trim.epsilon) out << " " << e;
   out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\nA = D Lambda_1:\n";
   printMatrix(out, st.jacobian.value, a.trim.state_names);

@@ -30,9 +30,15 @@ void run(const AveragingCliOptions& o) {
   if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
   if (j.contains("n")) out << " n = " << t.options.smoothing << " s";
   out << ")\n";
-  out << "U_trim = " << t.U << " N m per wing (" << t.U_total << " N m total, the paper's U)\n";
-  out << "eq. 19: " << t.U_eq19 << " N m per wing; difference " << 100 * t.relative_difference
-      << " %\n";
+  if (t.U_eq19 > 0) {
+    out << "U_trim = " << t.U << " " << describeInputUnit(model) << " (" << t.U_total
+        << " in all; the paper's U is the total)\n";
+    out << "eq. 19: " << t.U_eq19 << " " << describeInputUnit(model) << "; difference "
+        << 100 * t.relative_difference << " %\n";
+  } else {
+    out << "U = " << t.U << " " << describeInputUnit(model)
+        << " (the model's amplitude: without lift U is not trimmed against the weight)\n";
+  }
   out << "averaged equilibrium x* (positions given, velocities solved):\n";
   for (size_t i = 0; i < t.state_names.size(); ++i)
     out << "  " << std::left << std::setw(18) << t.state_names[i] << std::right << t.state[i]

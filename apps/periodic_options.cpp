@@ -15,7 +15,8 @@ namespace flapbody::app {
 
 void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
   sub->add_option("MODEL", o.model, "model file (URDF + flapbody extension)")->required();
-  sub->add_option("--U", o.U, "fixed U per wing [N m] (default: trimmed for zero net drift)");
+  sub->add_option("--U", o.U,
+                  "fixed U per actuated joint [N m or N] (default: trimmed for zero net drift)");
   sub->add_option("--at", o.at, "guess of the state at t = 0: NAME=VALUE (SI units)");
   sub->add_option("--accuracy", o.accuracy, "periodicity tolerance, scaled (default 1e-10)");
   sub->add_option("--steps", o.steps, "RK4 steps per period (default 200)");

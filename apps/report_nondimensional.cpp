@@ -1,25 +1,50 @@
 #include "apps/report_nondimensional.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "apps/averaging_options.h"
+#include "averaging/adapter/mirror_coordinates.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::app::report {
 
+namespace {
+
+int indexOf(const std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
 nlohmann::json calcNondimensionalDerivatives(const FlapModel& model,
                                              const averaging::AveragedStability& a) {
-  if (!a.has_symmetric || a.symmetric.symmetric_count != 6)
-    throw std::invalid_argument(
-        "nondimensional derivatives need the paper's 6 symmetric "
-        "coordinates (two-wing model): " +
-        a.symmetric_note);
+  if (!a.has_symmetric)
+    throw std::invalid_argument("nondimensional derivatives need symmetric coordinates: " +
+                                a.symmetric_note);
   const auto& d = model.getDescription();
   if (!d.stroke || model.getNumWings() == 0)
     throw std::invalid_argument("nondimensional derivatives need wings and a stroke");
-  const int i_theta_dot = model.findStateIndex("body_pitch_dot");
-  const int nq = model.getNumFreeQ();
-
+  // The rows they read, found by role (averaging/adapter/mirror_coordinates.h names them).
+  const ModelStructure& st = model.getStructure();
+  const averaging::MirrorCoordinates mirror = averaging::findMirrorCoordinates(st);
+  const int n_s = a.symmetric.symmetric_count;
+  const std::vector<std::string> names(a.symmetric.names.begin(), a.symmetric.names.begin() + n_s);
+  const int row_w = indexOf(names, "w"), row_q = indexOf(names, "theta-dot");
+  const std::vector<int> pitch_rate = st.findRole(CoordinateRole::Pitch, true);
+  if (row_w < 0 || row_q < 0 || pitch_rate.size() != 1)
+    throw std::invalid_argument(
+        "nondimensional derivatives need one vertical translation (w) and one body pitch "
+        "(theta-dot) among the symmetric coordinates; found: " +
+        joinNames(names));
   // Reference quantities.
   const WingInfo& w0 = model.getWing(0);
   const double R = w0.planform->getLength(), S = w0.planform->getArea();
@@ -42,17 +67,24 @@ nlohmann::json calcNondimensionalDerivatives(const FlapModel& model,
   model.getSystem().realize(s, SimTK::Stage::Position);
   SimTK::Matrix M;
   model.getMatter().calcM(s, M);
-  const int u_pitch = model.getFreeUIndices().at(static_cast<size_t>(i_theta_dot - nq));
+  const int u_pitch =
+      model.getFreeUIndices().at(static_cast<size_t>(pitch_rate[0] - model.getNumFreeQ()));
   const double I_y = M(u_pitch, u_pitch);
 
-  // Symmetric coordinates z, phi, theta, w, phi-dot, theta-dot and their units.
+  // The unit of each symmetric coordinate from its kind: c for a length, 1 for an angle, U_ref
+  // for a speed, 1/t_ref for an angular rate.
   const Eigen::MatrixXd& A = a.symmetric.symmetric_block.value;
   const Eigen::MatrixXd& E = a.symmetric.symmetric_block.error;
-  const std::vector<std::string> names(a.symmetric.names.begin(), a.symmetric.names.begin() + 6);
-  const Eigen::VectorXd X = (Eigen::VectorXd(6) << c, 1, 1, U, 1 / t_ref, 1 / t_ref).finished();
-  Eigen::MatrixXd Ap(6, 6), Ep(6, 6);
-  for (int i = 0; i < 6; ++i)
-    for (int k = 0; k < 6; ++k) {
+  Eigen::VectorXd X(n_s);
+  std::vector<std::string> units;
+  for (int k = 0; k < n_s; ++k) {
+    const StructureCoordinate& c_k = st.coordinates[mirror.spec.symmetric[k].left];
+    X[k] = c_k.rate ? (c_k.angle ? 1 / t_ref : U) : (c_k.angle ? 1.0 : c);
+    units.push_back(c_k.rate ? (c_k.angle ? "1/t_ref" : "U_ref") : (c_k.angle ? "1" : "c"));
+  }
+  Eigen::MatrixXd Ap(n_s, n_s), Ep(n_s, n_s);
+  for (int i = 0; i < n_s; ++i)
+    for (int k = 0; k < n_s; ++k) {
       Ap(i, k) = A(i, k) * t_ref * X[k] / X[i];
       Ep(i, k) = E(i, k) * t_ref * X[k] / X[i];
     }
@@ -78,7 +110,7 @@ nlohmann::json calcNondimensionalDerivatives(const FlapModel& model,
   j["I_y"] = I_y;
   j["m_plus"] = m_v / (0.5 * rho * U * S_t * t_ref);
   j["I_y_plus"] = I_y / (0.5 * rho * U * U * S_t * c * t_ref * t_ref);
-  j["state_units"] = {"c", "1", "1", "U_ref", "1/t_ref", "1/t_ref"};
+  j["state_units"] = units;
   j["symmetric_names"] = names;
   j["A_plus"] = toJson(Ap);
   j["A_plus_error"] = toJson(Ep);
@@ -86,17 +118,19 @@ nlohmann::json calcNondimensionalDerivatives(const FlapModel& model,
 
   // Derivatives: Z_y = m_v A_{w,y} [N per unit of y], M_y = I_y A_{q,y} [N m per unit of y].
   nlohmann::json der = nlohmann::json::array();
-  const std::vector<std::string> symbol = {"z", "phi", "theta", "w", "phidot", "q"};
-  for (int k = 0; k < 6; ++k) {
-    const double Z = m_v * A(3, k), Ze = m_v * E(3, k);
-    const double Mm = I_y * A(5, k), Me = I_y * E(5, k);
-    der.push_back({{"symbol", "Z_" + symbol[k]},
+  for (int k = 0; k < n_s; ++k) {
+    // The paper's subscripts: theta-dot is q, phi-dot is phidot.
+    const std::string symbol =
+        names[k] == "theta-dot" ? "q" : (names[k] == "phi-dot" ? "phidot" : names[k]);
+    const double Z = m_v * A(row_w, k), Ze = m_v * E(row_w, k);
+    const double Mm = I_y * A(row_q, k), Me = I_y * E(row_q, k);
+    der.push_back({{"symbol", "Z_" + symbol},
                    {"with_respect_to", names[k]},
                    {"dimensional", Z},
                    {"dimensional_error", Ze},
                    {"nondimensional", Z * X[k] / q_dyn},
                    {"nondimensional_error", Ze * X[k] / q_dyn}});
-    der.push_back({{"symbol", "M_" + symbol[k]},
+    der.push_back({{"symbol", "M_" + symbol},
                    {"with_respect_to", names[k]},
                    {"dimensional", Mm},
                    {"dimensional_error", Me},

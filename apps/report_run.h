@@ -35,7 +35,9 @@ struct ReportOptions {
   double hover_cycles = 4;     ///< hover time history
   int perturbed_cycles = 4;    ///< perturbed hover
   int perturbed_substeps = 8;  ///< RK4 steps per period
-  std::vector<std::string> perturbation = {"heave_dot=0.05", "body_pitch=0.01"};
+  /// NAME=VALUE; empty: 0.05 m/s on the vertical rate and 0.01 rad on the body pitch, where the
+  /// model has them (found by role, plugin/model_structure.h).
+  std::vector<std::string> perturbation;
   double accuracy = 1e-6;  ///< integrator accuracy of the simulations
   bool sweeps = true;      ///< false: no alpha_m sweeps (Figures 1, 2 omitted, and said so)
 };

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "averaging/adapter/simbody_system.h"
+#include "plugin/model_structure.h"
 #include "plugin/simulation.h"
 
 namespace flapbody::app::report {
@@ -26,6 +27,20 @@ bool isActuated(const FlapModel& model, const std::string& name) {
   return std::find(a.begin(), a.end(), name) != a.end();
 }
 
+/// 0.05 m/s on the vertical rate and 0.01 rad on the body pitch, where the model has them.
+std::vector<std::string> defaultPerturbation(const ModelStructure& st) {
+  std::vector<std::string> out;
+  const std::vector<int> w = st.findRole(CoordinateRole::VerticalTranslation, true);
+  const std::vector<int> theta = st.findRole(CoordinateRole::Pitch);
+  if (w.size() == 1) out.push_back(st.coordinates[w[0]].name + "=0.05");
+  if (theta.size() == 1) out.push_back(st.coordinates[theta[0]].name + "=0.01");
+  if (out.empty())
+    throw std::invalid_argument(
+        "the perturbed hover needs --perturb NAME=VALUE: the model has no single vertical "
+        "translation or body pitch to perturb by default");
+  return out;
+}
+
 }  // namespace
 
 HoverHistory calcHoverHistory(const FlapModel& model, double cycles, double accuracy) {
@@ -39,8 +54,12 @@ HoverHistory calcHoverHistory(const FlapModel& model, double cycles, double accu
   const SimulationResult r = simulate(model, s0, so);
   const auto& names = r.state_names;
   const std::string flap = model.getNumWings() > 0 ? model.getWing(0).description->flap_joint : "";
-  const int i_phi = indexOf(names, flap), i_z = indexOf(names, "heave"),
-            i_theta = indexOf(names, "body_pitch");
+  // The body coordinates of the hover figure by role, whatever the joints are called.
+  const ModelStructure& st = model.getStructure();
+  const std::vector<int> vertical = st.findRole(CoordinateRole::VerticalTranslation),
+                         pitch = st.findRole(CoordinateRole::Pitch);
+  const int i_phi = indexOf(names, flap), i_z = vertical.size() == 1 ? vertical[0] : -1,
+            i_theta = pitch.size() == 1 ? pitch[0] : -1;
   nlohmann::json t = nlohmann::json::array(), phi = t, eta = t, theta = t, z = t, lift = t;
   for (const auto& s : r.samples) {
     t.push_back(s.time - r.samples.front().time);
@@ -107,7 +126,8 @@ PerturbedHover calcPerturbedHover(const FlapModel& model, const averaging::Avera
   // x_bar(0) = x* + dx.
   Eigen::VectorXd xbar = trim.state;
   nlohmann::json dx = nlohmann::json::object();
-  for (const auto& a : perturbation) {
+  for (const auto& a :
+       perturbation.empty() ? defaultPerturbation(model.getStructure()) : perturbation) {
     const auto [name, value] = averaging::parseAssignment(a);
     const int i = indexOf(names, name);
     if (i < 0) throw std::invalid_argument("--perturb: unknown coordinate '" + name + "'");
@@ -119,17 +139,16 @@ PerturbedHover calcPerturbedHover(const FlapModel& model, const averaging::Avera
   const int nq = model.getNumFreeQ();
   std::vector<int> compared;
   for (int i = 0; i < nq; ++i)
-    if (!isActuated(model, names[i])) compared.push_back(i);
+    if (!isActuated(model, model.getStructure().coordinates[i].joint)) compared.push_back(i);
   if (compared.empty())
     throw std::invalid_argument("the model has no free position besides the actuated joints");
 
   // The full simulation: the symmetric flap, the other coordinates from x_bar(0).
   SimTK::State s = makeInitialState(model, InitialCondition::Harmonic);
   SimTK::Vector x0 = model.getStateVector(s);
-  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
-    const std::string base = i < nq ? names[i] : names[i].substr(0, names[i].size() - 4);
-    if (!isActuated(model, base)) x0[i] = xbar[i];
-  }
+  const ModelStructure& st = model.getStructure();
+  for (int i = 0; i < static_cast<int>(names.size()); ++i)
+    if (!isActuated(model, st.coordinates[i].joint)) x0[i] = xbar[i];
   model.setStateVector(s, x0);
   setBranchesFromState(model, s);
   SimulationOptions so;
@@ -166,8 +185,7 @@ PerturbedHover calcPerturbedHover(const FlapModel& model, const averaging::Avera
   p.series["period_s"] = T;
   p.series["coordinates"] = nlohmann::json::array();
   for (int i : compared) {
-    const JointDescription* jd = model.getDescription().findJoint(names[i]);
-    const bool angle = !(jd && jd->type == JointType::Prismatic);
+    const bool angle = st.coordinates[i].angle;
     const double unit = angle ? 180 / M_PI : 1e3;  // deg or mm
     nlohmann::json c;
     c["name"] = names[i];

@@ -46,6 +46,42 @@ PeriodicInput makeInput(const FlapModel& model, double U) {
 
 namespace {
 
+/// A model without lift (no wings, or k_L = 0: a forced pendulum, a slider): the amplitude is
+/// the model's (<flapbody:stroke amplitude>) and only the mean velocities are solved for, so
+/// that the result is still an averaged equilibrium where one exists (the weight must then be
+/// carried by the bias tau_0 or by a support), and its residual says so where none does.
+template <class Lambda>
+void solveEquilibriumAtModelAmplitude(const FlapModel& model, const SwitchedMechanicalSystem& sys,
+                                      const SimbodyScales& scales, Lambda& lambda,
+                                      AveragedTrim& out) {
+  const auto& stroke = model.getDescription().stroke;
+  if (!stroke || !stroke->amplitude)
+    throw std::invalid_argument(
+        model.getDescription().file +
+        ": the model has no lift (no wings, or k_L = 0 at this alpha_m), so U cannot be "
+        "trimmed against the weight: give --U or <flapbody:stroke amplitude>");
+  out.U = *stroke->amplitude;
+  TrimProblem p;
+  p.function_with_error = [&](const Eigen::VectorXd& x, const Eigen::VectorXd&) {
+    const FirstOrderAverage a = lambda(x, out.U);
+    return FieldValue{a.average.value, a.average.error};
+  };
+  p.position_count = sys.nq;
+  p.velocity_count = sys.nu;
+  p.operating_point = out.operating_point;
+  p.coordinate_names = sys.names;
+  p.state_scale = sys.scale;
+  p.residual_scale = sys.scale * scales.rate;
+  TrimOptions to;
+  to.residual_tolerance = 1e-9;
+  to.jacobian_at_solution = false;
+  out.trim = solveTrimOrThrow(p, to);
+  out.trim.parameters = Eigen::VectorXd::Constant(1, out.U);
+  out.trim.stop_reason += " (U = the model's amplitude: no lift to trim it against the weight)";
+  out.state = out.trim.state;
+  out.epsilon = lambda(out.state, out.U).flap_excursion;
+}
+
 void requireActuated(const FlapModel& model) {
   if (model.getActuated().empty() || !model.getDescription().stroke)
     throw std::invalid_argument(model.getDescription().file +
@@ -96,11 +132,9 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     out.trim.converged = false;
     out.trim.stop_reason = "not trimmed (--U given)";
     out.epsilon = a.flap_excursion;
+  } else if (!(h.U_trim_eq19 > 0)) {
+    solveEquilibriumAtModelAmplitude(model, sys, scales, lambda, out);
   } else {
-    if (!(h.U_trim_eq19 > 0))
-      throw std::invalid_argument(model.getDescription().file +
-                                  ": no lift at this alpha_m (k_L = " + formatNumber(h.k_L) +
-                                  "): the weight cannot be trimmed");
     TrimProblem p;
     p.function_with_error = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& P) {
       const FirstOrderAverage a = lambda(x, P[0]);

@@ -77,10 +77,12 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
   out.period = field.getPeriod();
   out.structure = detectOrbitStructure(field);
   const OrbitStructure& st = out.structure;
-  out.trimmed = !o.U && !st.cyclic.empty();
+  // U is trimmed for zero net drift of the cyclic coordinates where the model has lift; a
+  // model without lift (a forced pendulum, a slider) keeps its own amplitude.
+  const HoverFigures h = calcHoverFigures(model);
+  out.trimmed = !o.U && !st.cyclic.empty() && h.U_trim_eq19 > 0;
 
   // U: given, or the guess of the trim; without a drift condition the model's amplitude.
-  const HoverFigures h = calcHoverFigures(model);
   if (o.U)
     out.U_guess = *o.U;
   else if (out.trimmed)
@@ -93,7 +95,7 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
   map.setAmplitude(out.U_guess);
 
   // Initial guess of the state.
-  if (o.progress) o.progress("orbit: settling the flap on its periodic motion");
+  if (o.progress) o.progress("orbit: settling the forced motion on its periodic response");
   Eigen::VectorXd guess = makeGuessState(model, out.U_guess, o.settle_periods);
   for (const auto& [name, value] : o.initial) {
     const auto it = std::find(out.state_names.begin(), out.state_names.end(), name);

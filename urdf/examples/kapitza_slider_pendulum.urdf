@@ -2,8 +2,10 @@
 <!-- A wingless forced system (Kapitza's pendulum on a slider): a cart of 0.7 kg on a vertical
      prismatic joint carries a pendulum (0.3 kg, centre of mass 0.4 m below the pivot, I_yy
      0.005 kg m^2 about it) on a pin about y; the input is a vertical force
-     tau(t) = U cos(omega t) on the slider at 5 Hz. No wings, no aerodynamics. theta = 0 hangs
-     down; at theta = pi (upright) a large enough U stabilizes the pendulum by averaging. -->
+     tau(t) = tau_0 + U cos(omega t) on the slider at 5 Hz, the bias tau_0 = 9.81 N carrying the
+     weight (1 kg). No wings, no aerodynamics. theta = 0 hangs down; at theta = pi (upright) a
+     large enough U stabilizes the pendulum by averaging (Kapitza; with a heavy slider the
+     threshold is U^2 > 2 g I_o (m_c + m)^2 omega^2 / (m l), about 93 N here; U = 150 N). -->
 <robot name="kapitza_slider_pendulum" xmlns:flapbody="https://flapbody.github.io/urdf-extension/1">
   <link name="world"/>
   <joint name="lift" type="prismatic">
@@ -33,5 +35,5 @@
       <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.004"/>
     </inertial>
   </link>
-  <flapbody:stroke frequency="5" actuated="lift"/>
+  <flapbody:stroke frequency="5" actuated="lift" amplitude="150" bias="9.81"/>
 </robot>
