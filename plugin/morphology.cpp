@@ -314,21 +314,25 @@ void validateMorphology(const Morphology& m, const std::string& origin) {
              "\": unsupported (supported: \"heave_pitch\", \"longitudinal\")");
 }
 
+Morphology parseMorphologyJson(const std::string& text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(source + ": malformed JSON: " + e.what());
+  }
+  Morphology m;
+  JsonReader(source, m).read(root);
+  validateMorphology(m, source);
+  return m;
+}
+
 Morphology readMorphologyJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the morphology file");
   std::stringstream text;
   text << in.rdbuf();
-  json root;
-  try {
-    root = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(path + ": malformed JSON: " + e.what());
-  }
-  Morphology m;
-  JsonReader(path, m).read(root);
-  validateMorphology(m, path);
-  return m;
+  return parseMorphologyJson(text.str(), path);
 }
 
 }  // namespace flapbody

@@ -93,6 +93,9 @@ struct Morphology {
 /// negative mass, ...).
 Morphology readMorphologyJson(const std::string& path);
 
+/// Same, from the JSON text; `source` (a file name or a label) starts every error message.
+Morphology parseMorphologyJson(const std::string& text, const std::string& source);
+
 /// Checks every field of a morphology (ranges, planform validity, inertia triangle
 /// inequality, exactly one wing mass input). `origin` (a file name, or a label for a struct
 /// built in code) starts every error message. Throws std::runtime_error naming the key path
