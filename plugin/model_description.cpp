@@ -303,6 +303,30 @@ void checkExtensionAgainstTree(ModelDescription& d) {
                      "missing: a model with wings needs the stroke (frequency, alpha_m_deg)");
 }
 
+// The names come from tinyxml2 and are looked up in urdfdom's model, whose TinyXML 1 keeps a
+// carriage return in an attribute that tinyxml2 turns into a line feed: such a name is not
+// found there.
+constexpr const char* kNameReadDifferently =
+    "name not found in urdfdom's model (urdfdom reads it differently: a carriage return or "
+    "another control character in the name?)";
+
+// A joint on a closed chain of parent joints, or "" if the links form a forest.
+// parent_joint_of: child link -> (its parent joint, that joint's parent link).
+std::string findJointLoop(
+    const std::map<std::string, std::pair<std::string, std::string>>& parent_joint_of) {
+  for (const auto& start : parent_joint_of) {
+    // One parent per link: walking up more steps than there are joints means a loop.
+    std::string link = start.first;
+    for (std::size_t steps = 0; steps <= parent_joint_of.size(); ++steps) {
+      const auto up = parent_joint_of.find(link);
+      if (up == parent_joint_of.end()) break;
+      if (steps == parent_joint_of.size()) return up->second.first;
+      link = up->second.second;
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 ModelDescription parseModelString(const std::string& xml, const std::string& file) {
@@ -327,6 +351,9 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     if (!link_names.insert(n).second) throw ModelError(file, "link " + quote(n), "defined twice");
   }
   std::vector<std::string> joint_order;
+  // urdfdom keeps one parent per link and accepts a second parent joint silently, which can
+  // close a loop through the tree (the builder's depth-first walk would then never end).
+  std::map<std::string, std::pair<std::string, std::string>> parent_joint_of;
   for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* n = j->Attribute("name");
     const std::string where =
@@ -341,12 +368,24 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
       if (!link_names.count(ln))
         throw ModelError(file, where, std::string(tag) + " link " + quote(ln) + " does not exist");
     }
+    const std::string child = j->FirstChildElement("child")->Attribute("link");
+    const auto [other, inserted] = parent_joint_of.emplace(
+        child, std::make_pair(std::string(n), j->FirstChildElement("parent")->Attribute("link")));
+    if (!inserted)
+      throw ModelError(file, where,
+                       "child link " + quote(child) + " already has the parent joint " +
+                           quote(other->second.first) + ": a URDF is a tree, one parent per link");
     const std::string t = type;
     if ((t == "revolute" || t == "prismatic") && !j->FirstChildElement("limit"))
       throw ModelError(file, where,
                        "a " + t + " joint needs <limit> (use 'continuous' for unlimited rotation)");
     joint_order.push_back(n);
   }
+  // A loop in which every link has one parent is cut off from the root; urdfdom would leak
+  // the loop's links (a shared_ptr cycle).
+  const std::string loop = findJointLoop(parent_joint_of);
+  if (!loop.empty())
+    throw ModelError(file, "joint " + quote(loop), "closes a loop of links: a URDF is a tree");
 
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model)
@@ -357,6 +396,7 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
   for (const auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string n = l->Attribute("name");
     auto link = model->getLink(n);
+    if (!link) throw ModelError(file, "link " + quote(n), kNameReadDifferently);
     LinkDescription ld;
     ld.name = n;
     if (link && link->inertial) {
@@ -386,6 +426,7 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
   }
   for (const auto& n : joint_order) {
     auto j = model->getJoint(n);
+    if (!j) throw ModelError(file, "joint " + quote(n), kNameReadDifferently);
     JointDescription jd;
     jd.name = n;
     jd.parent = j->parent_link_name;

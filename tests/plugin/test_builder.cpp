@@ -287,6 +287,45 @@ TEST(builder, FixedJointsLockedCartGivesTheSimplePendulum) {
               -kPendM * model.getGravity() * kPendL * std::sin(th) / I, kAccelTol);
 }
 
+// A tree has one parent per link. A second parent joint (here closing a loop through the root
+// chain) and a loop cut off from the root are refused by name, before urdfdom or the builder
+// walk them (found by fuzz/fuzz_model_loader: endless recursion, and a leak inside urdfdom).
+std::string modelErrorOf(const std::string& xml) {
+  try {
+    flapbody::parseModelString(xml, "loop.urdf");
+  } catch (const flapbody::ModelError& e) {
+    return e.what();
+  }
+  return "no ModelError";
+}
+
+TEST(builder, LinkWithTwoParentJointsIsAModelError) {
+  const std::string xml = robot(
+      "  <link name=\"a\"/>\n  <link name=\"b\"/>\n" + joint("wa", "fixed", "world", "a", "") +
+      joint("ab", "fixed", "a", "b", "") + joint("ba", "fixed", "b", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("joint 'ba'"), std::string::npos) << what;
+  EXPECT_NE(what.find("already has the parent joint 'wa'"), std::string::npos) << what;
+}
+
+TEST(builder, LoopCutOffFromTheRootIsAModelError) {
+  const std::string xml =
+      robot("  <link name=\"a\"/>\n  <link name=\"b\"/>\n" + joint("ab", "fixed", "a", "b", "") +
+            joint("ba", "fixed", "b", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("closes a loop of links"), std::string::npos) << what;
+}
+
+// tinyxml2 (our reader) turns a carriage return in an attribute into a line feed, urdfdom's
+// TinyXML 1 keeps it: the joint is then not found in urdfdom's model (found by
+// fuzz/fuzz_model_loader: a null dereference).
+TEST(builder, NameReadDifferentlyByUrdfdomIsAModelError) {
+  const std::string xml =
+      robot("  <link name=\"a\"/>\n" + joint("fix\red", "fixed", "world", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("not found in urdfdom's model"), std::string::npos) << what;
+}
+
 TEST(builder, FixedJointsUnknownJointIsAModelError) {
   BuildOptions options;
   options.fixed_joints = {"no_such_joint"};
