@@ -16,6 +16,11 @@ endif()
 
 option(FLAPBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLAPBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Reliability builds, each in its own build folder (docs/FUZZING.md); both default OFF.
+option(FLAPBODY_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan everywhere)" OFF)
+option(FLAPBODY_SANITIZE
+       "ASan + UBSan build of the plugin, averaging and periodic tests only (no bench, apps tests)"
+       OFF)
 
 # SIMBODY_ON_DEBIAN.md item 1: Debian's libSimTK*.so were built without NDEBUG and a
 # Simbody State changes layout with NDEBUG. Strip -DNDEBUG from every optimized
@@ -23,6 +28,8 @@ option(FLAPBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
 endforeach()
+
+include(cmake/sanitizers.cmake)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -54,8 +61,11 @@ if(FLAPBODY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(FLAPBODY_BUILD_BENCH)
+if(FLAPBODY_BUILD_BENCH AND NOT FLAPBODY_SANITIZE AND NOT FLAPBODY_FUZZ)
   add_subdirectory(bench)
+endif()
+if(FLAPBODY_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and export: find_package(flapbody) ----
