@@ -303,6 +303,27 @@ void checkExtensionAgainstTree(ModelDescription& d) {
                      "missing: a model with wings needs the stroke (frequency, alpha_m_deg)");
 }
 
+// urdfdom logs an <inertial> it cannot read (a mass or inertia that is not a number, nan and
+// inf included, or a malformed origin) but keeps the link with zero mass and inertia, so the
+// link would silently be massless. The numbers are read here as well and must agree.
+void checkInertialAsRead(const std::string& file, const tinyxml2::XMLElement& link_xml,
+                         const urdf::Inertial& in) {
+  const std::string where = "link " + quote(link_xml.Attribute("name")) + " <inertial>";
+  const tinyxml2::XMLElement* inertial = link_xml.FirstChildElement("inertial");
+  const tinyxml2::XMLElement* mass = inertial->FirstChildElement("mass");
+  const tinyxml2::XMLElement* inertia = inertial->FirstChildElement("inertia");
+  if (!mass || !inertia) throw ModelError(file, where, "needs a <mass> and an <inertia>");
+  const double m = ExtensionReader(file, mass, where + " <mass>").getDouble("value");
+  const ExtensionReader r(file, inertia, where + " <inertia>");
+  const std::array<double, 6> mine = {r.getDouble("ixx"), r.getDouble("iyy"), r.getDouble("izz"),
+                                      r.getDouble("ixy"), r.getDouble("ixz"), r.getDouble("iyz")};
+  const std::array<double, 6> urdfdom = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
+  if (m != in.mass || mine != urdfdom)
+    throw ModelError(file, where,
+                     "urdfdom could not read it (its reason is printed above) and would make the "
+                     "link massless");
+}
+
 // The names come from tinyxml2 and are looked up in urdfdom's model, whose TinyXML 1 keeps a
 // carriage return in an attribute that tinyxml2 turns into a line feed: such a name is not
 // found there.
@@ -400,6 +421,7 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     LinkDescription ld;
     ld.name = n;
     if (link && link->inertial) {
+      checkInertialAsRead(file, *l, *link->inertial);
       const auto& in = *link->inertial;
       InertialDescription id;
       id.mass = in.mass;

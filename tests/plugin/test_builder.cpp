@@ -326,6 +326,20 @@ TEST(builder, NameReadDifferentlyByUrdfdomIsAModelError) {
   EXPECT_NE(what.find("not found in urdfdom's model"), std::string::npos) << what;
 }
 
+// urdfdom logs an <inertial> it cannot read and keeps the link with zero mass and inertia; the
+// loader refuses it instead of building a massless link (found with the fuzz seed corpus).
+TEST(builder, UnreadableInertialIsAModelError) {
+  const std::string body = link("b", 1.0, {0, 0, 0}, {1, 1, 1, 0, 0, 0});
+  const std::string tail = joint("j", "fixed", "world", "b", "");
+  const std::string nan_mass =
+      modelErrorOf(robot(replaceAll(body, "<mass value=\"1\"", "<mass value=\"nan\"") + tail));
+  EXPECT_NE(nan_mass.find("<mass> attribute value"), std::string::npos) << nan_mass;
+  EXPECT_NE(nan_mass.find("'nan' is not a finite number"), std::string::npos) << nan_mass;
+  const std::string bad_origin = modelErrorOf(
+      robot(replaceAll(body, "<origin xyz=\"0 0 0\"", "<origin xyz=\"0 x 0\"") + tail));
+  EXPECT_NE(bad_origin.find("urdfdom could not read it"), std::string::npos) << bad_origin;
+}
+
 TEST(builder, FixedJointsUnknownJointIsAModelError) {
   BuildOptions options;
   options.fixed_joints = {"no_such_joint"};
