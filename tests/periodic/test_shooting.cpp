@@ -99,7 +99,10 @@ TEST(Shooting, LeastNormStepsWithARedundantParameter) {
   EXPECT_EQ(r.jacobian_rank, 3);
   EXPECT_NEAR(r.y(2) + r.y(3), sys.p(), kOrbitTolerance);
   EXPECT_NEAR(r.y(2) - r.y(3), 0.0, kOrbitTolerance);
-  EXPECT_LT(r.singular_values(3), 1e-8 * r.singular_values(0));
+  // A 3 x 4 Jacobian has min(3, 4) = 3 singular values, all nonzero at rank 3; the neutral
+  // direction is its kernel, not a small singular value.
+  ASSERT_EQ(r.singular_values.size(), 3);
+  EXPECT_LT((r.jacobian * Eigen::Vector4d(0.0, 0.0, 1.0, -1.0)).norm(), 1e-8 * r.jacobian.norm());
 }
 
 TEST(Shooting, OrbitMonodromyAndMultipliersMatchClosedForm) {
