@@ -16,10 +16,29 @@ function(flapbody_add_tests folder)
       FLAPBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FLAPBODY_EXE="$<TARGET_FILE:flapbody>"
       FLAPBODY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-    gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 600)
+    if(FLAPBODY_SANITIZE)
+      # Listing the tests at ctest time, not after the link, so that the listing run gets the
+      # ASAN_OPTIONS / LSAN_OPTIONS of scripts/run_sanitized_tests.sh as the tests do.
+      gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+                           DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1800)
+      add_dependencies(flapbody_sanitized_tests ${target})
+    else()
+      gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600)
+    endif()
   endforeach()
 endfunction()
+
+if(FLAPBODY_SANITIZE)
+  # The sanitized build runs the plugin, the Eigen-only averaging core and the periodic core;
+  # this target builds exactly their test executables (scripts/run_sanitized_tests.sh).
+  add_custom_target(flapbody_sanitized_tests)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  flapbody_add_tests(averaging flapbody::averaging_core)
+  flapbody_add_tests(plugin flapbody::plugin nlohmann_json::nlohmann_json Boost::headers)
+  flapbody_add_tests(periodic flapbody::periodic_core Boost::headers)
+  return()
+endif()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 flapbody_add_tests(averaging flapbody::averaging_core)
