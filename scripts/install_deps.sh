@@ -9,6 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  clang libclang-rt-14-dev  # libFuzzer and clang's ASan/UBSan runtimes (scripts/run_fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
