@@ -103,6 +103,8 @@ struct ModelDescription {
 
 /// Reads and validates a model file. Throws ModelError naming the file, the element and
 /// the value for: malformed XML, a URDF urdfdom rejects, a joint naming a missing link,
+/// a link with two parent joints or a loop of links, a name urdfdom reads differently (a
+/// carriage return in it), an <inertial> urdfdom cannot read (which it would only log),
 /// a zero axis, a negative or non-finite mass, a non-physical inertia, a missing or
 /// invalid extension attribute (for example r2_hat <= r1_hat), an actuated or wing joint
 /// that does not exist or is not 1-DOF.
