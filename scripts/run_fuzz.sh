@@ -23,13 +23,16 @@ run_target() {
   local target="$1" corpus="$2" dict="$3"
   local work="$BUILD_DIR/fuzz/run/$corpus"
   mkdir -p "$work/corpus" "$work/findings"
-  cp -n fuzz/corpus/"$corpus"/* "$work/corpus/"
+  local seed
+  for seed in fuzz/corpus/"$corpus"/*; do
+    [ -e "$work/corpus/$(basename "$seed")" ] || cp "$seed" "$work/corpus/"
+  done
   echo "run_fuzz: $target for ${SECONDS_PER_TARGET} s (log: $work/log.txt)" >&2
   local status=0
   nice -n 15 "$BUILD_DIR/fuzz/$target" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
     -rss_limit_mb=4096 -dict="$dict" -print_final_stats=1 \
     -artifact_prefix="$work/findings/" "$work/corpus" >"$work/log.txt" 2>&1 || status=$?
-  grep -E '^(#[0-9]+ +DONE|stat::)' "$work/log.txt" >&2 || true
+  grep -E '^(#[0-9]+[[:space:]]+DONE|stat::)' "$work/log.txt" >&2 || true
   if [ "$status" -ne 0 ]; then
     # The report's first lines and summary (a stack overflow's trace has hundreds of frames).
     echo "run_fuzz: FINDING in $target (status $status); full report in $work/log.txt:" >&2
