@@ -287,6 +287,59 @@ TEST(builder, FixedJointsLockedCartGivesTheSimplePendulum) {
               -kPendM * model.getGravity() * kPendL * std::sin(th) / I, kAccelTol);
 }
 
+// A tree has one parent per link. A second parent joint (here closing a loop through the root
+// chain) and a loop cut off from the root are refused by name, before urdfdom or the builder
+// walk them (found by fuzz/fuzz_model_loader: endless recursion, and a leak inside urdfdom).
+std::string modelErrorOf(const std::string& xml) {
+  try {
+    flapbody::parseModelString(xml, "loop.urdf");
+  } catch (const flapbody::ModelError& e) {
+    return e.what();
+  }
+  return "no ModelError";
+}
+
+TEST(builder, LinkWithTwoParentJointsIsAModelError) {
+  const std::string xml = robot(
+      "  <link name=\"a\"/>\n  <link name=\"b\"/>\n" + joint("wa", "fixed", "world", "a", "") +
+      joint("ab", "fixed", "a", "b", "") + joint("ba", "fixed", "b", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("joint 'ba'"), std::string::npos) << what;
+  EXPECT_NE(what.find("already has the parent joint 'wa'"), std::string::npos) << what;
+}
+
+TEST(builder, LoopCutOffFromTheRootIsAModelError) {
+  const std::string xml =
+      robot("  <link name=\"a\"/>\n  <link name=\"b\"/>\n" + joint("ab", "fixed", "a", "b", "") +
+            joint("ba", "fixed", "b", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("closes a cycle in the link tree"), std::string::npos) << what;
+}
+
+// tinyxml2 (our reader) turns a carriage return in an attribute into a line feed, urdfdom's
+// TinyXML 1 keeps it: the joint is then not found in urdfdom's model (found by
+// fuzz/fuzz_model_loader: a null dereference).
+TEST(builder, NameReadDifferentlyByUrdfdomIsAModelError) {
+  const std::string xml =
+      robot("  <link name=\"a\"/>\n" + joint("fix\red", "fixed", "world", "a", ""));
+  const std::string what = modelErrorOf(xml);
+  EXPECT_NE(what.find("not found in urdfdom's model"), std::string::npos) << what;
+}
+
+// urdfdom logs an <inertial> it cannot read and keeps the link with zero mass and inertia; the
+// loader refuses it instead of building a massless link (found with the fuzz seed corpus).
+TEST(builder, UnreadableInertialIsAModelError) {
+  const std::string body = link("b", 1.0, {0, 0, 0}, {1, 1, 1, 0, 0, 0});
+  const std::string tail = joint("j", "fixed", "world", "b", "");
+  const std::string nan_mass =
+      modelErrorOf(robot(replaceAll(body, "<mass value=\"1\"", "<mass value=\"nan\"") + tail));
+  EXPECT_NE(nan_mass.find("<mass> attribute value"), std::string::npos) << nan_mass;
+  EXPECT_NE(nan_mass.find("'nan' is not a finite number"), std::string::npos) << nan_mass;
+  const std::string bad_origin = modelErrorOf(
+      robot(replaceAll(body, "<origin xyz=\"0 0 0\"", "<origin xyz=\"0 x 0\"") + tail));
+  EXPECT_NE(bad_origin.find("urdfdom could not read it"), std::string::npos) << bad_origin;
+}
+
 TEST(builder, FixedJointsUnknownJointIsAModelError) {
   BuildOptions options;
   options.fixed_joints = {"no_such_joint"};
