@@ -1,5 +1,5 @@
 #pragma once
-// Report section "second- and third-order averaging" (issue 4; averaging/adapter/
+// Report section "second- and third-order averaging" (averaging/adapter/
 // higher_order_hover.h): the series method (one-sided branches) and the exact pullback of the
 // branch fields at the paper's operating point, orders 2 and 3, as `flapbody stability --order
 // K --method series|exact --json` gives them

@@ -1,5 +1,5 @@
 #pragma once
-// Report sections on the time-periodic system itself (issue 5, periodic/adapter): the hover
+// Report sections on the time-periodic system itself (periodic/adapter): the hover
 // periodic orbit (the "periodic orbit" trim: U with zero net heave drift over a wingbeat),
 // its monodromy matrix with the step study, Floquet multipliers and exponents, neutral
 // directions, the verdict and A_floquet = (1/T) log Phi at t = 0, as `flapbody floquet

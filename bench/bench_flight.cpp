@@ -1,4 +1,4 @@
-// Benchmarks of the Simbody side (issue: foundation, item 6): one realize(Acceleration) of
+// Benchmarks of the Simbody side: one realize(Acceleration) of
 // the hawkmoth with and without the aerodynamic force element, and one simulated second of
 // hawkmoth flight (26.3 wingbeats, 52.6 reversals per wing) at accuracy 1e-6, events included.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Hawkmoth hover orbit plus monodromy (issue 5: at most 2 s on this machine, both cores).
+// Hawkmoth hover orbit plus monodromy (target: at most 2 s on this machine, both cores).
 // The work split: the period runs of each finite-difference Jacobian (2m for a shooting step,
 // 4n + 1 = 33 for the monodromy) are independent; FlapPeriodMap::batch splits each list into two
 // contiguous halves, each integrated on its own FlapModel (built once from the same

@@ -1,4 +1,4 @@
-// Benchmark of the whole hawkmoth report (issue 6, "Performance": at most 120 s on this
+// Benchmark of the whole hawkmoth report (target: at most 120 s on this
 // machine): `flapbody report urdf/hawkmoth.urdf -o DIR` run as a process, as a user runs it,
 // once with the figures off (--no-figures: the computation) and once with them (the
 // matplotlib script included). Wall time (real time) is what the target is about; the

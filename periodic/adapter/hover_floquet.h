@@ -1,6 +1,6 @@
 #pragma once
 // Monodromy matrix and Floquet analysis on a FlapModel's periodic orbit (ANALYSIS.md
-// "Periodic orbit and Floquet analysis"; issue 5, item 2):
+// "Periodic orbit and Floquet analysis"):
 //   Phi = d x(T) / d x(0) at x*(0), FULL state (not the symmetric subspace: the antisymmetric
 //   modes are part of the verdict), by central differences with Richardson extrapolation of
 //   full-period runs of the fixed-step period map (periodic/core/monodromy.h): every perturbed

@@ -1,6 +1,6 @@
 #pragma once
 // The hover periodic orbit of a FlapModel by shooting on its period map (ANALYSIS.md "Periodic
-// orbit and Floquet analysis"; issue 5, item 1):
+// orbit and Floquet analysis"):
 //   x*(T) = x*(0) with zero net drift of every cyclic coordinate (orbit_structure.h).
 // Unknowns y: the state at t = 0 without the cyclic coordinates (these stay at their guess,
 // 0 by default: shifting them shifts the orbit), in the symmetric subspace for a mirror-

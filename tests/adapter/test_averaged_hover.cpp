@@ -39,10 +39,10 @@ const std::string kHawkmoth = kSourceDir + "/urdf/hawkmoth.urdf";
 const std::string kHawkmothJson = kSourceDir + "/urdf/morphology/hawkmoth.json";
 
 // ---- tolerances ----
-// The issue: the numerical U_trim of the hawkmoth lies within 2 % of eq. 19 (the exact plate's
+// Required: the numerical U_trim of the hawkmoth lies within 2 % of eq. 19 (the exact plate's
 // flap-heave inertial coupling and the switching of b = M^-1 B move it by about a percent).
 constexpr double kEq19HawkmothRelTol = 0.02;
-// The issue: the closed forms of A_44 and A_55 neglect the body coupling (ANALYSIS.md: "both
+// Required: the closed forms of A_44 and A_55 neglect the body coupling (ANALYSIS.md: "both
 // wings, body coupling neglected, at the eq.-19 torque"): 5 %.
 constexpr double kDampingRelTol = 0.05;
 // ANALYSIS.md: "about 2 mm/s of heave" for the trim's mean heave velocity: accept 1-4 mm/s.

@@ -1,4 +1,4 @@
-// The averaging theorem on the hawkmoth (issue "Averaging module", tests), compared the way
+// The averaging theorem on the hawkmoth, compared the way
 // ANALYSIS.md says: first-order averaging freezes the positions at their means, so the full
 // simulation starts on the symmetric flap about phi_bar = 0 (phi(0) = -U b_phi / omega^2, the
 // `harmonic` start) with the averaged velocities, and the comparison is stroboscopic

@@ -1,4 +1,4 @@
-// `flapbody report` through the real command line (FLAPBODY_EXE), issue 6 "Tests that must
+// `flapbody report` through the real command line (FLAPBODY_EXE), "Tests that must
 // exist": the hawkmoth report (--quick: fewer alpha_m points and wingbeats, the same sections
 // and consistencies) writes HTML, Markdown and JSON; every figure file is a valid image (PNG
 // signature and IHDR size; SVG parses as XML); the JSON's numbers equal those of the individual

@@ -1,4 +1,4 @@
-// The report runs on every shipped model, not only the hawkmoth (issue 6, item 3): each model's
+// The report runs on every shipped model, not only the hawkmoth: each model's
 // report (reduced resolution, no alpha_m sweeps, no figures: tests/apps/test_report.cpp covers
 // those on the hawkmoth) exits 0, its JSON parses, its first-order series trim equals
 // `flapbody trim --method series` on the same model, its Floquet multipliers are finite, and

@@ -1,4 +1,4 @@
-// The averaging theorem, numerically (issue "Averaging module", tests): the first-order
+// The averaging theorem, numerically: the first-order
 // averaged trajectory (exact pullback, VOC then averaging: paper Theorem 2) tracks the full
 // time-periodic simulation stroboscopically, at t = nT where s(t) = 0 and the VOC variable
 // equals x, and the tracking error falls like epsilon ~ 1/omega when omega grows with U

@@ -25,7 +25,7 @@ namespace {
 using namespace flapbody::periodic;
 
 constexpr double kPi = 3.14159265358979323846;
-// The acceptance figure of the issue: multipliers (and Phi entries) to 1e-8.
+// The acceptance figure: multipliers (and Phi entries) to 1e-8.
 constexpr double kMultiplierTolerance = 1e-8;
 
 /// Multipliers sorted by (real, imag) for comparison.

@@ -1,4 +1,4 @@
-// The hawkmoth's hover periodic orbit and its Floquet multipliers (issue 5, "Tests that must
+// The hawkmoth's hover periodic orbit and its Floquet multipliers ("Tests that must
 // exist"): the orbit is periodic to the requested tolerance with zero net heave drift, its U
 // lies within a few percent of the averaged trim, its mean flap angle is near 0, every neutral
 // multiplier equals 1 within 1e-6; and the growth of a small perturbation over many periods of
@@ -19,14 +19,14 @@ namespace flapbody::periodic {
 namespace {
 
 // The orbit's U against the first-order averaged trim (series, one-sided): "within a few
-// percent" (issue 5). Measured +2.1 %: first-order averaging neglects O(epsilon^2) terms
+// percent". Measured +2.1 %: first-order averaging neglects O(epsilon^2) terms
 // (epsilon = flap excursion ~ 1 rad here) and the body's pitching inside the cycle (19 rad/s)
 // that changes the wing's relative velocity.
 constexpr double kTrimRelTol = 0.05;
 // Mean flap angle of the orbit: the flap has no stiffness, so the mean is fixed by the guess
 // (re-centred on its cycle mean) and kept by the least-norm Newton step: rounding-level.
 constexpr double kMeanFlapTol = 1e-6;  // [rad]
-// Neutral multipliers (issue 5): equal to 1 within 1e-6.
+// Neutral multipliers: equal to 1 within 1e-6.
 constexpr double kNeutralTol = 1e-6;
 // Perturbation growth in a plain simulation: eps = 1e-5 of the scales grows by |mu|^6 ~ 10;
 // nonlinear terms are ~eps |mu|^6 ~ 1e-4 relative, RK-Merson at 1e-10 adds ~1e-5 relative;

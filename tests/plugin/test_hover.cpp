@@ -13,9 +13,9 @@ namespace flapbody {
 namespace {
 
 constexpr double kDeg = M_PI / 180;
-constexpr double kAmplitudeTolDeg = 3;  // issue: "within 3 degrees of the predicted 59.6 deg"
-constexpr double kMeanTolDeg = 1;       // issue: "about a mean within 1 degree of 0"
-constexpr double kLiftRelTol = 0.05;    // issue: "within 5 % of the weight"
+constexpr double kAmplitudeTolDeg = 3;  // required: "within 3 degrees of the predicted 59.6 deg"
+constexpr double kMeanTolDeg = 1;       // required: "about a mean within 1 degree of 0"
+constexpr double kLiftRelTol = 0.05;    // required: "within 5 % of the weight"
 
 TEST(Hover, TetheredHawkmothAtEq19Trim) {
   const FlapModel m = test::buildHawkmothAtEq19({"heave", "body_pitch"});
