@@ -83,6 +83,9 @@ nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   j["converged"] = t.trim.converged;
   j["residual_history"] = t.trim.residual_history;
   j["epsilon"] = t.epsilon;
+  j["bias"] = t.bias;
+  j["moment_balanced"] = t.moment_balanced;
+  if (t.moment_balanced) j["balance_note"] = t.balance_note;
   j["system_evaluations"] = t.system_evaluations;
   return j;
 }

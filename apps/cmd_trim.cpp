@@ -39,7 +39,13 @@ void run(const AveragingCliOptions& o) {
     out << "U = " << t.U << " " << describeInputUnit(model)
         << " (the model's amplitude: without lift U is not trimmed against the weight)\n";
   }
-  out << "averaged equilibrium x* (positions given, velocities solved):\n";
+  if (t.moment_balanced)
+    out << "bias tau_0 = " << t.bias << " " << describeInputUnit(model) << " (" << t.balance_note
+        << ")\n";
+  out << "averaged equilibrium x* ("
+      << (t.moment_balanced ? "mean flap angles and velocities solved, other positions given"
+                            : "positions given, velocities solved")
+      << "):\n";
   for (size_t i = 0; i < t.state_names.size(); ++i)
     out << "  " << std::left << std::setw(18) << t.state_names[i] << std::right << t.state[i]
         << "\n";

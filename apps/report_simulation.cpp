@@ -120,7 +120,7 @@ PerturbedHover calcPerturbedHover(const FlapModel& model, const averaging::Avera
   const auto t0 = std::chrono::steady_clock::now();
   PerturbedHover p;
   const averaging::SwitchedMechanicalSystem sys = averaging::makeSwitchedSystem(model);
-  const averaging::FirstOrderAveraging avg(sys, averaging::makeInput(model, trim.U), trim.options);
+  const averaging::FirstOrderAveraging avg(sys, averaging::makeInput(model, trim), trim.options);
   const std::vector<std::string>& names = trim.state_names;
 
   // x_bar(0) = x* + dx.

@@ -7,6 +7,7 @@
 #include "averaging/adapter/mirror_coordinates.h"
 #include "plugin/hover_figures.h"
 #include "plugin/model_error.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::averaging {
 
@@ -34,6 +35,14 @@ FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingS
 }
 
 PeriodicInput makeInput(const FlapModel& model, double U) {
+  return makeInput(model, U, model.getDescription().stroke->bias);
+}
+
+PeriodicInput makeInput(const FlapModel& model, const AveragedTrim& trim) {
+  return makeInput(model, trim.U, trim.bias);
+}
+
+PeriodicInput makeInput(const FlapModel& model, double U, double bias) {
   const auto& stroke = *model.getDescription().stroke;
   const int k = static_cast<int>(
       std::max(stroke.harmonics_cos.size(), std::max<size_t>(1, stroke.harmonics_sin.size())));
@@ -41,7 +50,7 @@ PeriodicInput makeInput(const FlapModel& model, double U) {
   for (size_t i = 0; i < stroke.harmonics_cos.size(); ++i) a[i] = stroke.harmonics_cos[i];
   for (size_t i = 0; i < stroke.harmonics_sin.size(); ++i) b[i] = stroke.harmonics_sin[i];
   a[0] += U;
-  return PeriodicInput(stroke.getOmega(), stroke.bias, a, b);
+  return PeriodicInput(stroke.getOmega(), bias, a, b);
 }
 
 namespace {
@@ -82,6 +91,43 @@ void solveEquilibriumAtModelAmplitude(const FlapModel& model, const SwitchedMech
   out.epsilon = lambda(out.state, out.U).flap_excursion;
 }
 
+/// The trim again with the bias tau_0 and the mean flap angles among the unknowns (header
+/// comment), from the failed trim's U; the bias enters Lambda_1 through Z_0 = Z + tau_0 Y.
+/// Throws the first TrimError when the model has no flap angle to move, and a TrimError
+/// naming both attempts when this one fails too.
+TrimResult solveWithMomentBalance(const FlapModel& model, TrimProblem p, TrimOptions to,
+                                  const TrimError& first, AveragedTrim& out) {
+  const ModelStructure& st = model.getStructure();
+  for (const SwitchStructure& sw : st.switches)
+    if (sw.flap_q >= 0) p.position_unknowns.push_back(sw.flap_q);
+  if (p.position_unknowns.empty()) throw first;
+  const auto base = p.function_with_error;
+  p.function_with_error = [&out, base](const Eigen::VectorXd& x, const Eigen::VectorXd& P) {
+    out.bias = P[1];
+    return base(x, P.head(1));
+  };
+  const TrimResult& failed = first.result();
+  const double U0 = failed.parameters.size() ? failed.parameters[0] : p.parameters[0];
+  p.parameters = Eigen::Vector2d(U0, out.bias);
+  p.parameter_names = {"U", "tau_0"};
+  // The bias is a torque of the size of U's (a fraction of the flap moment).
+  p.parameter_scale = Eigen::Vector2d(p.parameter_scale[0], p.parameter_scale[0]);
+  TrimResult r = solveTrim(p, to);
+  if (!r.converged) {
+    r.stop_reason =
+        "with the bias tau_0 and the mean flap angles as unknowns too, after U and "
+        "the mean velocities alone left a scaled residual of " +
+        formatNumber(failed.residual_norm) + ": " + r.stop_reason;
+    throw TrimError(r);
+  }
+  out.bias = r.parameters[1];  // the last evaluation may have been elsewhere
+  out.moment_balanced = true;
+  out.balance_note = "U and the mean velocities alone left a scaled residual of " +
+                     formatNumber(failed.residual_norm) +
+                     ": the bias tau_0 and the mean flap angles were solved for as well";
+  return r;
+}
+
 void requireActuated(const FlapModel& model) {
   if (model.getActuated().empty() || !model.getDescription().stroke)
     throw std::invalid_argument(model.getDescription().file +
@@ -113,8 +159,9 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   const double n_act = static_cast<double>(model.getActuated().size());
   long evaluations = 0;
 
+  out.bias = model.getDescription().stroke->bias;
   auto lambda = [&](const Eigen::VectorXd& x, double U) {
-    FirstOrderAveraging avg(sys, makeInput(model, U), out.options);
+    FirstOrderAveraging avg(sys, makeInput(model, U, out.bias), out.options);
     FirstOrderAverage a = avg.calcAverage(x);
     evaluations += a.system_evaluations;
     return a;
@@ -167,7 +214,11 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
       to.richardson.max_levels = 2;
       to.richardson.min_levels = 2;
     }
-    out.trim = solveTrimOrThrow(p, to);
+    try {
+      out.trim = solveTrimOrThrow(p, to);
+    } catch (const TrimError& first) {
+      out.trim = solveWithMomentBalance(model, p, to, first, out);
+    }
     out.U = out.trim.parameters[0];
     out.state = out.trim.state;
     // Switching velocities that the trim leaves at rounding level (about 1e-14 rad/s, of
@@ -224,7 +275,7 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
   out.trim = calcAveragedTrim(model, settings);
   out.trimmed = !settings.U;
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
-  FirstOrderAveraging avg(sys, makeInput(model, out.trim.U), out.trim.options);
+  FirstOrderAveraging avg(sys, makeInput(model, out.trim), out.trim.options);
   const Eigen::VectorXd& x = out.trim.state;
   out.average = avg.calcAverage(x);
 

@@ -13,7 +13,11 @@
 //
 // Trim solves Lambda_1(x*; U) = 0 for U and every free velocity with the positions given
 // (zero, or set by --at): the mean of s(t) b over a cycle is not zero where b = M^-1 B
-// switches with the wing pitch, so the averaged equilibrium has small mean velocities.
+// switches with the wing pitch, so the averaged equilibrium has small mean velocities. Where
+// that leaves a residual and the model has flaps (the lift's moment about the centre of mass
+// of a hinge ahead of it), the trim is solved again with the bias tau_0 and the mean flap
+// angles as unknowns too, the way insects shift their stroke to put the lift over the centre
+// of mass; the result says so (moment_balanced, balance_note).
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +46,8 @@ FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingS
 
 /// The periodic input of the model's stroke with amplitude U per actuated joint.
 PeriodicInput makeInput(const FlapModel& model, double U);
+/// The same with the bias tau_0 [N m] given instead of the model's.
+PeriodicInput makeInput(const FlapModel& model, double U, double bias);
 
 struct AveragedTrim {
   std::vector<std::string> state_names;
@@ -53,9 +59,19 @@ struct AveragedTrim {
   double relative_difference = 0;   ///< U / U_eq19 - 1
   std::vector<double> epsilon;      ///< flap excursion per switch [rad]
   TrimResult trim;                  ///< residual, iterations, history
+  /// The bias tau_0 per actuated joint [N m] of this trim: the model's, or solved for when
+  /// the trim balances a moment (moment_balanced).
+  double bias = 0;
+  /// The trim also solved for the bias and the mean flap angles: U and the mean velocities
+  /// alone left a residual (the lift's moment about the centre of mass); balance_note says so.
+  bool moment_balanced = false;
+  std::string balance_note;
   FirstOrderOptions options;
   long system_evaluations = 0;
 };
+
+/// The input of a trim: its U and its bias.
+PeriodicInput makeInput(const FlapModel& model, const AveragedTrim& trim);
 
 /// Throws TrimError (with the last residual) when Newton does not converge, and
 /// std::invalid_argument for a model without actuated joints or bad settings.

@@ -49,7 +49,7 @@ Eigen::VectorXd calcSymmetricState(const FlapModel& model, const SwitchedMechani
                                    const AveragingSettings& s, const AveragedTrim& paper,
                                    std::vector<std::pair<std::string, double>>& positions) {
   requireFreeFlaps(sys, s);
-  const double amplitude = calcSecondPrimitiveAmplitude(makeInput(model, paper.U));
+  const double amplitude = calcSecondPrimitiveAmplitude(makeInput(model, paper));
   Eigen::VectorXd x = paper.state;
   constexpr int kMaxIterations = 50;
   constexpr double kTolerance = 1e-12;  // rad
@@ -149,7 +149,7 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     const Eigen::VectorXd& x1 = x_point;
     const Eigen::VectorXd rs = sys.scale * scales.rate;
     auto row_value = [&](double U, int k) {
-      return calcValue(x1, makeInput(model, U), k, false).value;
+      return calcValue(x1, makeInput(model, U, first.bias), k, false).value;
     };
     // The balance row: the velocity row the input must balance, i.e. the largest (scaled) drift
     // at tau = 0 (the weight: heave acceleration -g for a hover).
@@ -194,7 +194,7 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     } else {
       out.first_order_balance_U = first.U;
     }
-    const FieldValue full = calcValue(x1, makeInput(model, U), order, true);
+    const FieldValue full = calcValue(x1, makeInput(model, U, first.bias), order, true);
     out.trim.U = U;
     out.trim.trim.parameters = Eigen::VectorXd::Constant(1, U);
     out.trim.trim.residual = full.value;
@@ -212,8 +212,8 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     out.trim_relative_to_first_order_balance = out.trim.U / out.first_order_balance_U - 1;
   }
   const Eigen::VectorXd& x = out.trim.state;
-  out.analysis = exact ? pullback->analyze(x, makeInput(model, out.trim.U), order)
-                       : series->analyze(x, makeInput(model, out.trim.U), order);
+  out.analysis = exact ? pullback->analyze(x, makeInput(model, out.trim), order)
+                       : series->analyze(x, makeInput(model, out.trim), order);
 
   StabilityOptions so;
   so.coordinate_names = sys.names;

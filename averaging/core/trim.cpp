@@ -48,6 +48,7 @@ std::string formatNumber(double v) {
 struct Setup {
   int n = 0;
   int np = 0;
+  std::vector<int> position_unknowns;  // given positions that are unknowns after all
   std::vector<int> velocity_unknowns;
   std::vector<int> parameter_unknowns;
   Eigen::VectorXd state_scale, parameter_scale, residual_scale;
@@ -55,17 +56,20 @@ struct Setup {
   std::vector<std::string> coordinate_names, parameter_names, unknown_names;
 
   int unknownCount() const {
-    return static_cast<int>(velocity_unknowns.size() + parameter_unknowns.size());
+    return static_cast<int>(position_unknowns.size() + velocity_unknowns.size() +
+                            parameter_unknowns.size());
   }
   Eigen::VectorXd gather(const Eigen::VectorXd& x, const Eigen::VectorXd& p) const {
     Eigen::VectorXd y(unknownCount());
     int k = 0;
+    for (int i : position_unknowns) y(k++) = x(i);
     for (int i : velocity_unknowns) y(k++) = x(i);
     for (int j : parameter_unknowns) y(k++) = p(j);
     return y;
   }
   void scatter(const Eigen::VectorXd& y, Eigen::VectorXd& x, Eigen::VectorXd& p) const {
     int k = 0;
+    for (int i : position_unknowns) x(i) = y(k++);
     for (int i : velocity_unknowns) x(i) = y(k++);
     for (int j : parameter_unknowns) p(j) = y(k++);
   }
@@ -92,6 +96,9 @@ Setup makeSetup(const TrimProblem& pr) {
           checkIndices(pr.velocity_unknowns, pr.position_count, s.n, "velocity_unknowns");
     }
   }
+  if (!pr.position_unknowns.empty())
+    s.position_unknowns =
+        checkIndices(pr.position_unknowns, 0, pr.position_count, "position_unknowns");
   if (pr.parameter_unknowns.empty()) {
     for (int j = 0; j < s.np; ++j) s.parameter_unknowns.push_back(j);
   } else {
@@ -130,10 +137,11 @@ Setup makeSetup(const TrimProblem& pr) {
   }
   s.unknown_scale.resize(s.unknownCount());
   int k = 0;
-  for (int i : s.velocity_unknowns) {
-    s.unknown_scale(k++) = s.state_scale(i);
-    s.unknown_names.push_back(s.coordinate_names[i]);
-  }
+  for (const std::vector<int>* list : {&s.position_unknowns, &s.velocity_unknowns})
+    for (int i : *list) {
+      s.unknown_scale(k++) = s.state_scale(i);
+      s.unknown_names.push_back(s.coordinate_names[i]);
+    }
   for (int j : s.parameter_unknowns) {
     s.unknown_scale(k++) = s.parameter_scale(j);
     s.unknown_names.push_back(s.parameter_names[j]);
@@ -254,6 +262,7 @@ TrimResult solveTrim(const TrimProblem& problem, const TrimOptions& o) {
   const Setup s = makeSetup(problem);
   Evaluator eval(problem, s);
   TrimResult r;
+  r.position_unknowns = s.position_unknowns;
   r.velocity_unknowns = s.velocity_unknowns;
   r.parameter_unknowns = s.parameter_unknowns;
   r.unknown_names = s.unknown_names;
@@ -399,9 +408,8 @@ std::string formatTrimResult(const TrimResult& r) {
   }
   s << "\n  unknowns:";
   int k = 0;
-  for (int i : r.velocity_unknowns) {
-    s << " " << r.unknown_names[k++] << " = " << formatNumber(r.state(i));
-  }
+  for (const std::vector<int>* list : {&r.position_unknowns, &r.velocity_unknowns})
+    for (int i : *list) s << " " << r.unknown_names[k++] << " = " << formatNumber(r.state(i));
   for (int j : r.parameter_unknowns) {
     s << " " << r.unknown_names[k++] << " = " << formatNumber(r.parameters(j));
   }

@@ -6,7 +6,8 @@
 // state x = [q; u] (dimension n = nq + nu) that depends on named input parameters P (dimension
 // np: the per-wing amplitude U by default; a bias torque, alpha_m, ... if the caller names them).
 // The positions q of the operating point are GIVEN (all zero by default: the paper's choice; any
-// coordinate settable by the caller). The unknowns are
+// coordinate settable by the caller), except those the caller names in position_unknowns (a
+// mean flap angle that a bias torque holds). The unknowns are
 //   y = [u_S; P_S]:  the velocities u_S (all nu, or a caller-given subset S) and the parameters
 //                    P_S (all np, or a subset),
 // and trim solves the n equations Lambda(x*; P*) = 0 for them, in the least-squares sense:
@@ -90,6 +91,9 @@ struct TrimProblem {
   /// Set solve_velocities = false to keep every velocity fixed.
   std::vector<int> velocity_unknowns;
   bool solve_velocities = true;
+  /// Indices into x of positions that are unknowns as well (each in [0, nq)): a mean flap
+  /// angle that a bias torque holds, say. Empty: every position is given.
+  std::vector<int> position_unknowns;
   /// Indices into P of the unknown parameters. Empty: all parameters.
   std::vector<int> parameter_unknowns;
   /// Scales (> 0). Empty: defaults (see the header comment).
@@ -173,6 +177,7 @@ struct TrimResult {
   /// residual_norm at the initial guess and after every iteration (iterations + 1 entries).
   std::vector<double> residual_history;
   /// The unknowns: indices into x (velocities), then indices into P, with names.
+  std::vector<int> position_unknowns;
   std::vector<int> velocity_unknowns;
   std::vector<int> parameter_unknowns;
   std::vector<std::string> unknown_names;

@@ -126,3 +126,27 @@ TEST(structure_models, AsymmetricModelHasNoSymmetricBlockAndSaysWhy) {
 }
 
 }  // namespace
+
+namespace {
+
+// Hinges 5 mm ahead of the centre of mass: the lift has a nose-up moment that U and the mean
+// velocities cannot balance; the trim then also solves for the bias and the mean flap angles.
+// Checked: it says so; the two wings' means agree (the mirror); the stroke moves back (phi < 0
+// sweeps a wing backward), as it must to put the lift behind the hinges.
+TEST(structure_models, HingesAheadTrimBalancesThePitchMomentWithTheStroke) {
+  const FlapModel model = load("urdf/examples/hawkmoth_hinge_ahead.urdf");
+  fa::AveragingSettings s;
+  s.method = fa::AveragingMethod::Series;
+  const fa::AveragedTrim t = fa::calcAveragedTrim(model, s);
+  EXPECT_TRUE(t.moment_balanced);
+  EXPECT_NE(t.balance_note.find("bias"), std::string::npos) << t.balance_note;
+  EXPECT_TRUE(t.trim.converged);
+  const int l = model.findStateIndex("flap_left"), r = model.findStateIndex("flap_right");
+  EXPECT_NEAR(t.state[l], t.state[r], 1e-9);
+  EXPECT_LT(t.state[l], -0.05) << "the mean stroke must move behind the hinge";
+  EXPECT_NE(t.bias, 0.0);
+  // The shipped hawkmoth (hinges at the centre of mass) needs no such balance.
+  EXPECT_FALSE(fa::calcAveragedTrim(load("urdf/hawkmoth.urdf"), s).moment_balanced);
+}
+
+}  // namespace

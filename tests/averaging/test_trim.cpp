@@ -332,3 +332,46 @@ TEST(Trim, InvalidProblemsThrowInvalidArgument) {
   };
   EXPECT_THROW(fa::solveTrim(q), std::invalid_argument);  // wrong output dimension
 }
+
+// A position among the unknowns: a bias b holds the second coordinate at the angle where a
+// restoring moment c sin q2 balances it and the U-dependent moment h U^2, while U carries the
+// weight. x = [q1, q2; u1, u2], P = [U, b] (b given):
+//   Lambda = [u1; u2; k U^2 - g - d u1; b + h U^2 - c sin q2 - e u2]
+// is zero at u = 0, U*^2 = g / k, sin q2* = (b + h g / k) / c.
+TEST(Trim, PositionUnknownHeldByABias) {
+  constexpr double k = 2.0, d = 0.3, b = 0.2, h = 0.01, c = 1.5, e = 0.7;
+  fa::TrimProblem p;
+  p.function = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& P) -> Eigen::VectorXd {
+    Eigen::VectorXd r(4);
+    r << x(2), x(3), k * P(0) * P(0) - kGravity - d * x(2),
+        P(1) + h * P(0) * P(0) - c * std::sin(x(1)) - e * x(3);
+    return r;
+  };
+  p.position_count = 2;
+  p.velocity_count = 2;
+  p.operating_point = Eigen::Vector4d(0.4, 0.0, 0.0, 0.0);
+  p.parameters = Eigen::Vector2d(1.0, b);
+  p.parameter_unknowns = {0};
+  p.position_unknowns = {1};
+  p.parameter_names = {"U", "b"};
+  const fa::TrimResult r = fa::solveTrimOrThrow(p);
+  const double U = std::sqrt(kGravity / k), q2 = std::asin((b + h * kGravity / k) / c);
+  EXPECT_NEAR(r.parameters(0), U, kSolutionRelativeTolerance * U);
+  EXPECT_NEAR(r.state(1), q2, kSolutionRelativeTolerance * q2);
+  EXPECT_EQ(r.state(0), 0.4) << "a position that is not an unknown stays as given";
+  EXPECT_DOUBLE_EQ(r.parameters(1), b) << "a parameter that is not an unknown stays as given";
+  EXPECT_EQ(r.position_unknowns, std::vector<int>{1});
+  EXPECT_NEAR(r.state(2), 0.0, kSolutionRelativeTolerance);
+}
+
+TEST(Trim, PositionUnknownOutsideThePositionsIsRefused) {
+  fa::TrimProblem p;
+  p.function = [](const Eigen::VectorXd& x, const Eigen::VectorXd&) -> Eigen::VectorXd {
+    return x;
+  };
+  p.position_count = 1;
+  p.velocity_count = 1;
+  p.operating_point = Eigen::Vector2d(0, 0);
+  p.position_unknowns = {1};  // a velocity
+  EXPECT_THROW(fa::solveTrim(p), std::invalid_argument);
+}
