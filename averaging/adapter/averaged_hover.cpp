@@ -55,6 +55,19 @@ PeriodicInput makeInput(const FlapModel& model, double U, double bias) {
 
 namespace {
 
+/// The state part of a trim problem of sys: positions given at the operating point, velocities
+/// solved, every coordinate scaled; x-dot scales are the coordinate scale over the flapping
+/// time scale 1/Omega.
+void setStateOfTrimProblem(const SwitchedMechanicalSystem& sys, const SimbodyScales& scales,
+                           const Eigen::VectorXd& operating_point, TrimProblem& p) {
+  p.position_count = sys.nq;
+  p.velocity_count = sys.nu;
+  p.operating_point = operating_point;
+  p.coordinate_names = sys.names;
+  p.state_scale = sys.scale;
+  p.residual_scale = sys.scale * scales.rate;
+}
+
 /// A model without lift (no wings, or k_L = 0: a forced pendulum, a slider): the amplitude is
 /// the model's (<flapbody:stroke amplitude>) and only the mean velocities are solved for, so
 /// that the result is still an averaged equilibrium where one exists (the weight must then be
@@ -75,12 +88,7 @@ void solveEquilibriumAtModelAmplitude(const FlapModel& model, const SwitchedMech
     const FirstOrderAverage a = lambda(x, out.U);
     return FieldValue{a.average.value, a.average.error};
   };
-  p.position_count = sys.nq;
-  p.velocity_count = sys.nu;
-  p.operating_point = out.operating_point;
-  p.coordinate_names = sys.names;
-  p.state_scale = sys.scale;
-  p.residual_scale = sys.scale * scales.rate;
+  setStateOfTrimProblem(sys, scales, out.operating_point, p);
   TrimOptions to;
   to.residual_tolerance = 1e-9;
   to.jacobian_at_solution = false;
@@ -187,16 +195,10 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
       const FirstOrderAverage a = lambda(x, P[0]);
       return FieldValue{a.average.value, a.average.error};
     };
-    p.position_count = sys.nq;
-    p.velocity_count = sys.nu;
-    p.operating_point = out.operating_point;
+    setStateOfTrimProblem(sys, scales, out.operating_point, p);
     p.parameters = Eigen::VectorXd::Constant(1, h.U_trim_eq19);
     p.parameter_names = {"U"};
-    p.coordinate_names = sys.names;
-    p.state_scale = sys.scale;
     p.parameter_scale = Eigen::VectorXd::Constant(1, h.U_trim_eq19);
-    // x-dot scales: the coordinate scale over the flapping time scale 1/Omega.
-    p.residual_scale = sys.scale * scales.rate;
     TrimOptions to;
     to.residual_tolerance = 1e-9;
     // Newton needs a rough Jacobian: five tableau rows (the flap-rate columns, across the jump
