@@ -52,6 +52,7 @@ target_compile_definitions(flapbody_options INTERFACE
 target_compile_features(flapbody_options INTERFACE cxx_std_17)
 set_target_properties(flapbody_options PROPERTIES EXPORT_NAME options)
 
+add_subdirectory(linalg)
 add_subdirectory(plugin)
 add_subdirectory(averaging)
 add_subdirectory(periodic)

@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
+#include "plugin/hover_figures.h"
 #include "plugin/model_description.h"
 #include "plugin/model_structure.h"
 
@@ -58,6 +60,10 @@ std::string describeInputUnit(const FlapModel& model) {
   return model.getStructure().getInputUnit() + " per actuated joint";
 }
 
+std::function<void(const std::string&)> stderrProgress() {
+  return [](const std::string& line) { std::cerr << "flapbody: " << line << std::endl; };
+}
+
 bool parseAmplitude(const std::string& text, double& value) {
   if (text == "eq19") return true;
   try {
@@ -68,7 +74,28 @@ bool parseAmplitude(const std::string& text, double& value) {
     throw std::invalid_argument("--U: '" + text +
                                 "' is neither a number (N m or N per actuated joint) nor 'eq19'");
   }
+  if (value == 0.0)
+    std::cerr << "warning: --U 0: no periodic input (only the bias acts); with lift from flapping "
+                 "the weight cannot be carried, so no hover is analysed\n";
+  if (value < 0.0)
+    std::cerr << "warning: --U " << text
+              << ": a negative amplitude is the positive one half a period later (U cos wt = "
+                 "-U cos w(t + T/2)); results are those of that phase of the input\n";
   return false;
+}
+
+void checkFlapAmplitude(const FlapModel& model, double U, const std::string& source) {
+  const HoverFigures h = calcHoverFigures(model);
+  const double amplitude = calcFlapAmplitude(h, U);
+  const double deg = amplitude * 180.0 / M_PI;
+  std::ostringstream what;
+  what << source << ": a flap semi-amplitude of " << deg
+       << " deg (U_total / (I_F omega^2), the wings' harmonic response)";
+  if (amplitude > kMaxFlapSemiAmplitude)
+    throw std::invalid_argument(what.str() +
+                                "; above 180 deg the stroke sweeps more than a full turn");
+  if (amplitude > kDoubtfulFlapSemiAmplitude)
+    std::cerr << "warning: " << what.str() << "; above 90 deg the two strokes overlap\n";
 }
 
 }  // namespace flapbody::app

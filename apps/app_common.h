@@ -42,8 +42,15 @@ FlapModel loadModel(const std::string& path, const BuildOptions& options = {});
 /// "N m per actuated joint" (or N for sliders): how U is stated in every text output.
 std::string describeInputUnit(const FlapModel& model);
 
+/// Progress lines on stderr ("flapbody: <line>").
+std::function<void(const std::string&)> stderrProgress();
+
 /// Parses "eq19" or a number for --U (per actuated joint). Returns true for eq19.
 bool parseAmplitude(const std::string& text, double& value);
+
+/// Refuses an input amplitude U whose flap semi-amplitude (calcFlapAmplitude) exceeds a full
+/// turn, and warns on stderr above 90 deg; `source` names where U came from ("--U 1000").
+void checkFlapAmplitude(const FlapModel& model, double U, const std::string& source);
 
 /// Sub-command registration (one file each).
 void registerGenerate(CLI::App& app);

@@ -23,7 +23,11 @@ void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U) {
 
 averaging::AveragingSettings toSettings(const AveragingCliOptions& o) {
   averaging::AveragingSettings s;
-  s.method = averaging::parseAveragingMethod(o.method);
+  try {
+    s.method = averaging::parseAveragingMethod(o.method);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--method: ") + e.what());
+  }
   if (!o.smoothing.empty()) {
     s.construction = averaging::parseSeriesConstruction(o.smoothing);
     s.construction_given = true;
@@ -61,6 +65,27 @@ nlohmann::json toJson(const Eigen::VectorXcd& v) {
   return j;
 }
 
+namespace {
+
+// A point given by the user (--U): where it was evaluated and how far from an equilibrium it
+// is, never under the keys of a solved trim.
+nlohmann::json evaluatedAtJson(const averaging::AveragedTrim& t) {
+  nlohmann::json e;
+  e["U"] = t.U;
+  e["U_total"] = t.U_total;
+  e["U_relative_to_eq19"] = t.relative_difference;
+  e["state"] = toJson(t.state);
+  e["residual"] = toJson(t.trim.residual);
+  if (t.trim.residual_error.size()) e["residual_error"] = toJson(t.trim.residual_error);
+  e["residual_norm_scaled"] = t.trim.residual_norm;
+  e["equilibrium"] = t.equilibrium;
+  e["equilibrium_tolerance_scaled"] = averaging::kEquilibriumTolerance;
+  e["note"] = t.trim.stop_reason;
+  return e;
+}
+
+}  // namespace
+
 nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   nlohmann::json j;
   j["method"] = averaging::toString(t.options.method);
@@ -72,9 +97,16 @@ nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   j["state"] = t.state_names;
   j["operating_point"] = toJson(t.state);
   j["positions_given"] = toJson(t.operating_point);
+  j["U_trim_eq19"] = t.U_eq19;
+  j["epsilon"] = t.epsilon;
+  j["bias"] = t.bias;
+  j["system_evaluations"] = t.system_evaluations;
+  if (!t.solved) {
+    j["evaluated_at"] = evaluatedAtJson(t);
+    return j;
+  }
   j["U_trim"] = t.U;
   j["U_trim_total"] = t.U_total;
-  j["U_trim_eq19"] = t.U_eq19;
   j["U_trim_relative_to_eq19"] = t.relative_difference;
   j["residual"] = toJson(t.trim.residual);
   if (t.trim.residual_error.size()) j["residual_error"] = toJson(t.trim.residual_error);
@@ -82,11 +114,8 @@ nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   j["iterations"] = t.trim.iterations;
   j["converged"] = t.trim.converged;
   j["residual_history"] = t.trim.residual_history;
-  j["epsilon"] = t.epsilon;
-  j["bias"] = t.bias;
   j["moment_balanced"] = t.moment_balanced;
   if (t.moment_balanced) j["balance_note"] = t.balance_note;
-  j["system_evaluations"] = t.system_evaluations;
   return j;
 }
 
@@ -98,6 +127,8 @@ nlohmann::json modesJson(const averaging::StabilityResult& r) {
                  {"label", m.label},
                  {"neutral", m.neutral},
                  {"sign_resolved", m.sign_resolved},
+                 {"growth", averaging::toString(averaging::getGrowth(m))},
+                 {"error_kind", linalg::toString(m.error_kind)},
                  {"eigenvector", toJson(m.eigenvector)},
                  {"participation", toJson(m.participation)}});
   return j;
@@ -114,6 +145,7 @@ void jacobianJson(nlohmann::json& j, const averaging::StabilityResult& st) {
   j["modes"] = modesJson(st);
   j["verdict"] = averaging::toString(st.verdict);
   j["verdict_resolved"] = st.verdict_resolved;
+  j["verdict_text"] = averaging::formatVerdict(st);
 }
 
 }  // namespace
@@ -172,15 +204,19 @@ nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h
     j["operating_point_positions"] = p;
   }
   j["trimmed"] = h.trimmed;
-  j["U_trim_first_order"] = h.first_order_trim.U;
-  j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
+  if (h.trimmed) {
+    j["U_trim_first_order"] = h.first_order_trim.U;
+    j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
+  }
   if (h.method == averaging::AveragingMethod::Exact) {
     // The exact method's higher orders use the branch fields (exact_higher_order.h); its
     // first-order trim uses the physical speed model.
     j["fields"] =
         "exact pullback of the branch fields (small-perturbation speed, exactly quadratic in u)";
-    j["U_first_order_balance"] = h.first_order_balance_U;
-    j["U_trim_relative_to_first_order_balance"] = h.trim_relative_to_first_order_balance;
+    if (h.trimmed) {
+      j["U_first_order_balance"] = h.first_order_balance_U;
+      j["U_trim_relative_to_first_order_balance"] = h.trim_relative_to_first_order_balance;
+    }
   }
   if (!h.balance_row.empty()) j["balance_row"] = h.balance_row;
   jacobianJson(j, st);

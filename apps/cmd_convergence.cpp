@@ -72,6 +72,12 @@ void run(const ConvergenceCli& o) {
     throw std::invalid_argument("--U: the frequency study re-trims U at each omega");
   const ModelDescription base = readModelFile(o.model);
   if (!base.stroke) throw std::invalid_argument(o.model + ": no flapbody:stroke, no frequency");
+  for (double k : factors)
+    if (base.stroke->frequency * k > kMaxStrokeFrequency)
+      throw std::invalid_argument("--omega-factors " + formatNumber(k) + ": " +
+                                  formatNumber(base.stroke->frequency * k) +
+                                  " Hz is above the largest stroke frequency a model may have, " +
+                                  formatNumber(kMaxStrokeFrequency) + " Hz");
   const auto progress = stderrProgress();
   nlohmann::json rows = nlohmann::json::array();
   std::ostringstream out;

@@ -121,6 +121,11 @@ void run(const InfoOptions& o) {
     out << "predicted flapping-rate amplitude sqrt(2g/k_L) = " << h.flap_rate_amplitude
         << " rad/s, flapping amplitude " << h.flap_amplitude * 180 / M_PI << " deg at "
         << d.stroke->frequency << " Hz\n";
+    if (h.flap_amplitude > kMaxFlapSemiAmplitude)
+      out << "WARNING: that amplitude sweeps more than a full turn: the wings cannot carry this "
+             "model's weight (trim, stability and orbit will refuse it)\n";
+    else if (h.flap_amplitude > kDoubtfulFlapSemiAmplitude)
+      out << "warning: above 90 deg the two strokes overlap: the hover is physically doubtful\n";
   }
   std::cout << out.str();
 }

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +16,7 @@
 #include "apps/report_figures.h"
 #include "apps/report_render.h"
 #include "apps/report_run.h"
+#include "averaging/adapter/simbody_system.h"
 #include "plugin/model_description.h"
 
 namespace flapbody::app {
@@ -53,6 +55,25 @@ bool prepareFolder(const std::string& dir) {
   return created;
 }
 
+// --perturb names coordinates of the state: an unknown one is refused before the hour-long
+// part of the report, not at its end.
+void checkPerturbationNames(const FlapModel& model, const std::vector<std::string>& perturbation) {
+  const std::vector<std::string>& names = model.getStateNames();
+  for (const std::string& a : perturbation) {
+    std::pair<std::string, double> p;
+    try {
+      p = averaging::parseAssignment(a);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--perturb " + a + ": " + e.what());
+    }
+    if (std::find(names.begin(), names.end(), p.first) != names.end()) continue;
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("--perturb " + a + ": unknown coordinate '" + p.first +
+                                "' (the state: " + list + ")");
+  }
+}
+
 void run(ReportCli& c) {
   report::ReportOptions& o = c.options;
   if (c.out.empty()) throw std::invalid_argument("-o DIR: the output folder is required");
@@ -61,6 +82,7 @@ void run(ReportCli& c) {
   if (c.quick) report::applyQuick(o);
   o.sweeps = !c.no_sweeps;
   (void)readModelFile(o.model);  // a bad model fails before any folder is touched
+  checkPerturbationNames(loadModel(o.model), o.perturbation);
   const bool created = prepareFolder(c.out);
   report::ReportData data;
   try {
@@ -116,7 +138,7 @@ void run(ReportCli& c) {
             << " figures as PNG and SVG)\n";
   for (const auto& r : data.json["comparison"]["rows"])
     std::cout << "  " << r["label"].get<std::string>()
-              << ": U = " << report::formatNumber(r["U_trim"].get<double>(), 5) << " N m per wing, "
+              << ": U = " << report::formatNumber(r["U"].get<double>(), 5) << " N m per wing, "
               << r["verdict"].get<std::string>() << "\n";
   for (const auto& n : data.json["not_available"])
     std::cout << "  not in this report: " << n["section"].get<std::string>() << " ("

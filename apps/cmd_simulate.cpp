@@ -65,9 +65,33 @@ nlohmann::json cycleJson(const CycleSummary& c) {
   return j;
 }
 
+std::string formatCompact(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// What a run may store, stated up front: every sample keeps the state, the wings' forces and
+// the input, about a hundred doubles for a two-wing model.
+constexpr double kMaxSamples = 2e7;
+constexpr int kMaxSamplesPerCycle = 100000;
+
+void checkSampleCount(const SimulateOptions& o) {
+  if (!(o.samples >= 1 && o.samples <= kMaxSamplesPerCycle))
+    throw std::invalid_argument("--samples-per-cycle " + std::to_string(o.samples) +
+                                ": must lie in [1, " + std::to_string(kMaxSamplesPerCycle) + "]");
+  const double total = o.cycles * o.samples;
+  if (total > kMaxSamples)
+    throw std::invalid_argument("--cycles " + formatCompact(o.cycles) + " with " +
+                                std::to_string(o.samples) + " samples per cycle would store " +
+                                formatCompact(total) + " samples (at most " +
+                                formatCompact(kMaxSamples) +
+                                "): give fewer cycles or samples per cycle");
+}
+
 void run(const SimulateOptions& o) {
   if (!(o.cycles > 0))
-    throw std::invalid_argument("--cycles must be > 0 (got " + std::to_string(o.cycles) + ")");
+    throw std::invalid_argument("--cycles must be > 0 (got " + formatCompact(o.cycles) + ")");
   if (o.init != "harmonic" && o.init != "rest")
     throw std::invalid_argument("--init must be 'harmonic' or 'rest' (got '" + o.init + "')");
   if (!o.out.empty()) checkOutputPath("--out", o.out);
@@ -92,6 +116,11 @@ void run(const SimulateOptions& o) {
     bo.amplitude = h.U_trim_eq19;
     model = loadModel(o.model, bo);
   }
+  checkSampleCount(o);
+  const double U_start = model.getInput(model.getDefaultState()).amplitude;
+  checkFlapAmplitude(model, U_start,
+                     eq19 ? "--U eq19 (" + formatCompact(U_start) + ")"
+                          : (o.amplitude.empty() ? "the model's amplitude" : "--U " + o.amplitude));
   const SimTK::State s0 = makeInitialState(
       model, o.init == "rest" ? InitialCondition::Rest : InitialCondition::Harmonic);
   SimulationOptions so;

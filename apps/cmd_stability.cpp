@@ -37,12 +37,28 @@ void printEigenvalues(std::ostream& out, const averaging::StabilityResult& st) {
   for (const auto& m : st.modes)
     out << "  " << std::setw(12) << m.eigenvalue.real() << (m.eigenvalue.imag() < 0 ? " - " : " + ")
         << std::setw(10) << std::abs(m.eigenvalue.imag()) << "i  +- " << std::setw(9) << m.error
-        << "  " << m.label << (m.neutral ? "  (neutral)" : "") << "\n";
+        << "  " << m.label << (m.neutral ? "  (neutral)" : "")
+        << (averaging::getGrowth(m) == averaging::ModeGrowth::Marginal ? "  (marginal)" : "")
+        << "\n";
+}
+
+// A point given by --U is not solved for: say how far from an equilibrium it is.
+void printEvaluatedPoint(std::ostream& out, const averaging::AveragedTrim& t) {
+  if (t.solved) return;
+  Eigen::Index row = 0;
+  if (t.trim.scaled_residual.size()) t.trim.scaled_residual.cwiseAbs().maxCoeff(&row);
+  if (t.equilibrium) {
+    out << "the given point is an averaged equilibrium (scaled residual "
+        << t.trim.residual_norm << ")\n";
+    return;
+  }
+  out << "NOT an averaged equilibrium: scaled residual " << t.trim.residual_norm << ", largest in "
+      << t.state_names[row] << " (" << t.trim.residual[row]
+      << "); A describes the flow near a point that drifts\n";
 }
 
 void printVerdict(std::ostream& out, const averaging::StabilityResult& st) {
-  out << "verdict: " << averaging::toString(st.verdict)
-      << (st.verdict_resolved ? "" : " (not resolved by the accuracy of A)") << "\n";
+  out << "verdict: " << averaging::formatVerdict(st) << "\n";
 }
 
 // The paper's symmetric block and its eigenvalues (and the antisymmetric ones if asked).
@@ -68,6 +84,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   const FlapModel model = loadModel(o.model);
   averaging::HigherOrderSettings hs;
   hs.averaging = toSettings(o);
+  hs.averaging.progress = stderrProgress();
   hs.order = o.order;
   hs.operating_point = op;
   const averaging::HigherOrderStability h =
@@ -92,6 +109,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
       << ", eq. 19: " << h.trim.U_eq19 << "), epsilon =";
   for (double e : h.trim.epsilon) out << " " << e;
   out << (h.trim.epsilon.empty() ? " - (no switching joint)\n" : " rad\n");
+  printEvaluatedPoint(out, h.trim);
   if (!h.balance_row.empty())
     out << "U from the " << h.balance_row << " row; residual of the other rows (scaled) "
         << h.trim.trim.residual_norm << "\n";
@@ -126,6 +144,7 @@ void run(const StabilityCli& o) {
   }
   const FlapModel model = loadModel(o.model);
   averaging::AveragingSettings s = toSettings(o);
+  s.progress = stderrProgress();
   std::vector<std::pair<std::string, double>> op_positions;
   if (op == averaging::OperatingPointChoice::Symmetric) {
     if (s.U)
@@ -162,7 +181,9 @@ void run(const StabilityCli& o) {
   out << (a.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << a.trim.U << " "
       << describeInputUnit(model) << " (eq. 19: " << a.trim.U_eq19 << "), epsilon =";
   for (double e : a.trim.epsilon) out << " " << e;
-  out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\nA = D Lambda_1:\n";
+  out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\n";
+  printEvaluatedPoint(out, a.trim);
+  out << "A = D Lambda_1:\n";
   printMatrix(out, st.jacobian.value, a.trim.state_names);
   out << "max |A_error| = " << st.jacobian.error.maxCoeff() << "\neigenvalues:\n";
   printEigenvalues(out, st);
@@ -179,7 +200,7 @@ void registerStability(CLI::App& app) {
       app.add_subcommand("stability", "Averaged Jacobian, eigenvalues and modes at trim");
   addAveragingOptions(sub, *o, true);
   sub->add_option("--order", o->order,
-                  "averaging order: 1 (default), 2 or 3 (orders 2-3: --method series)");
+                  "averaging order: 1 (default), 2 or 3 (every order with either method)");
   sub->add_option("--operating-point", o->operating_point,
                   "paper (all positions 0, default) or symmetric (flaps at -epsilon)");
   sub->callback([o] { run(*o); });

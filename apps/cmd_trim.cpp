@@ -13,7 +13,8 @@ namespace {
 
 void run(const AveragingCliOptions& o) {
   const FlapModel model = loadModel(o.model);
-  const averaging::AveragingSettings s = toSettings(o);
+  averaging::AveragingSettings s = toSettings(o);
+  s.progress = stderrProgress();
   if (s.U) throw std::invalid_argument("trim solves for U: --U is not an option of trim");
   const averaging::AveragedTrim t =
       withAtContext(o, [&] { return averaging::calcAveragedTrim(model, s); });

@@ -11,67 +11,83 @@ namespace flapbody::app {
 
 std::vector<int> averagingOrders() { return {1, 2, 3}; }
 
+namespace {
+
+averaging::AveragingSettings makeComparisonSettings(const periodic::HoverOrbit& orbit,
+                                                    const std::string& method,
+                                                    const std::string& point) {
+  averaging::AveragingSettings s;
+  s.method = averaging::parseAveragingMethod(method);
+  if (point == "orbit_t0") {
+    s.U = orbit.U;
+    for (size_t i = 0; i < orbit.state_names.size(); ++i) {
+      std::ostringstream a;
+      a << std::setprecision(17) << orbit.state_names[i] << "=" << orbit.x0[i];
+      s.at.push_back(a.str());
+    }
+  }
+  return s;
+}
+
+// One row of the comparison. A row that cannot be computed (a higher-order balance that does
+// not converge, a trim that fails) is reported as not available with its reason: it is one
+// optional comparison and must not take the orbit and its multipliers down with it.
+AveragedComparison compareOne(const FlapModel& model, const periodic::HoverOrbit& orbit,
+                              const Eigen::VectorXcd& mu, int order, const std::string& method,
+                              const std::string& point) {
+  AveragedComparison c;
+  c.order = order;
+  c.method = method;
+  c.operating_point = point;
+  const averaging::AveragingSettings s = makeComparisonSettings(orbit, method, point);
+  averaging::AveragedStability a;
+  averaging::HigherOrderStability h;
+  const averaging::StabilityResult* st = nullptr;
+  try {
+    if (order == 1) {
+      a = averaging::calcAveragedStability(model, s);
+      c.U = a.trim.U;
+      st = &a.stability;
+    } else {
+      averaging::HigherOrderSettings hs;  // orders 2 and 3 at the same operating point and U
+      hs.averaging = s;
+      hs.order = order;
+      h = averaging::calcHigherOrderStability(model, hs);
+      c.U = h.trim.U;
+      st = &h.stability;
+    }
+  } catch (const std::exception& e) {
+    c.not_available = e.what();
+    return c;
+  }
+  c.A = st->jacobian.value;
+  c.A_error = st->jacobian.error;
+  c.eigenvalues = st->eigenvalues;
+  c.eigenvalue_errors = st->eigenvalue_errors;
+  c.verdict = averaging::toString(st->verdict);
+  c.matches = periodic::matchModes(mu, c.eigenvalues, orbit.period);
+  for (const auto& m : c.matches) c.max_distance = std::max(c.max_distance, m.distance);
+  return c;
+}
+
+}  // namespace
+
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
     const std::function<void(const std::string&)>& progress) {
   std::vector<AveragedComparison> out;
-  const double T = orbit.period;
   Eigen::VectorXcd mu(floquet.analysis.multipliers.size());
   for (size_t i = 0; i < floquet.analysis.multipliers.size(); ++i)
     mu[i] = floquet.analysis.multipliers[i].mu;
-  for (int order : averagingOrders()) {
-    for (const std::string& method : methods) {
+  for (int order : averagingOrders())
+    for (const std::string& method : methods)
       for (const std::string point : {"orbit_t0", "averaged_trim"}) {
         if (progress) progress("comparison: " + method + " averaging at " + point);
-        averaging::AveragingSettings s;
-        s.method = averaging::parseAveragingMethod(method);
-        if (point == std::string("orbit_t0")) {
-          s.U = orbit.U;
-          for (size_t i = 0; i < orbit.state_names.size(); ++i) {
-            std::ostringstream a;
-            a << std::setprecision(17) << orbit.state_names[i] << "=" << orbit.x0[i];
-            s.at.push_back(a.str());
-          }
-        }
-        AveragedComparison c;
-        c.order = order;
-        c.method = method;
-        c.operating_point = point;
-        const averaging::StabilityResult* st = nullptr;
-        averaging::AveragedStability a;
-        averaging::HigherOrderStability h;
-        if (order == 1) {
-          a = averaging::calcAveragedStability(model, s);
-          c.U = a.trim.U;
-          st = &a.stability;
-        } else {
-          // Orders 2 and 3 at the same operating point and U.
-          averaging::HigherOrderSettings hs;
-          hs.averaging = s;
-          hs.order = order;
-          try {
-            h = averaging::calcHigherOrderStability(model, hs);
-          } catch (const std::invalid_argument& e) {
-            c.not_available = e.what();
-            if (progress) progress("comparison: " + c.not_available);
-            out.push_back(c);
-            continue;
-          }
-          c.U = h.trim.U;
-          st = &h.stability;
-        }
-        c.A = st->jacobian.value;
-        c.A_error = st->jacobian.error;
-        c.eigenvalues = st->eigenvalues;
-        c.eigenvalue_errors = st->eigenvalue_errors;
-        c.verdict = averaging::toString(st->verdict);
-        c.matches = periodic::matchModes(mu, c.eigenvalues, T);
-        for (const auto& m : c.matches) c.max_distance = std::max(c.max_distance, m.distance);
-        out.push_back(c);
+        out.push_back(compareOne(model, orbit, mu, order, method, point));
+        if (progress && !out.back().not_available.empty())
+          progress("comparison: not available: " + out.back().not_available);
       }
-    }
-  }
   return out;
 }
 

@@ -1,5 +1,6 @@
 // flapbody: flight dynamics of flapping wings (Hassan & Taha, Part II) on Simbody.
 #include <iostream>
+#include <string>
 
 #include "apps/app_common.h"
 
@@ -17,6 +18,21 @@ int main(int argc, char** argv) {
   flapbody::app::registerConvergence(app);
   flapbody::app::registerReport(app);
   flapbody::app::registerSweep(app);
+  // CLI11 answers a misspelt command with "A subcommand is required": name it instead.
+  if (argc > 1 && argv[1][0] != '-') {
+    const CLI::App& registered = app;
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : registered.get_subcommands([](const CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) {
+      std::cerr << "flapbody: error: unknown command '" << argv[1] << "' (commands: " << known
+                << ")\n";
+      return 1;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

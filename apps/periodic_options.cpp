@@ -24,10 +24,6 @@ void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
   sub->add_flag("--json", o.json, "print JSON");
 }
 
-std::function<void(const std::string&)> stderrProgress() {
-  return [](const std::string& line) { std::cerr << "flapbody: " << line << std::endl; };
-}
-
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
                     const std::function<void(const std::string&)>& progress) {
   if (!(o.accuracy > 0 && o.accuracy < 1))
@@ -135,13 +131,16 @@ nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::Hove
   nlohmann::json j;
   std::vector<std::complex<double>> mu, ex;
   std::vector<double> err;
+  std::vector<std::string> kinds;
   for (const auto& m : a.multipliers) {
     mu.push_back(m.mu);
     ex.push_back(m.exponent);
     err.push_back(m.error);
+    kinds.push_back(linalg::toString(m.error_kind));
   }
   j["multipliers"] = pairs(mu);
   j["multiplier_errors"] = err;
+  j["multiplier_error_kinds"] = kinds;
   j["exponents"] = pairs(ex);
   nlohmann::json neutral = nlohmann::json::array();
   for (const auto& n : a.neutral)

@@ -35,8 +35,6 @@ struct PeriodicCliOptions {
 /// Adds MODEL, --U, --at, --accuracy, --steps, --threads, --json.
 void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o);
 
-/// Progress lines on stderr ("flapbody: <line>").
-std::function<void(const std::string&)> stderrProgress();
 
 struct OrbitRun {
   std::unique_ptr<periodic::FlapPeriodMap> map;

@@ -100,7 +100,7 @@ void modelSection(Document& d, const json& m) {
   d.table({"quantity", "value"}, rows);
 }
 
-void trimSection(Document& d, const json& t) {
+void trimSection(Document& d, const json& t, const json& evaluated) {
   d.heading(2, "Trim");
   d.paragraph(
       "U is the input amplitude per wing (the paper's U is the total over both wings). The "
@@ -116,14 +116,21 @@ void trimSection(Document& d, const json& t) {
     const auto& st = v["state"];
     for (size_t i = 0; i < st.size(); ++i)
       if (st[i] == "heave_dot") w = num(v["operating_point"][i], 4);
-    const bool trimmed = v.value("trimmed", true);
     rows.push_back({"first order, " + name, num(v["U_trim"]), num(v["U_trim_total"]),
                     num(v["U_trim_relative_to_eq19"].get<double>() * 100, 4),
-                    trimmed ? num(v["residual_norm_scaled"], 3) + " (" +
-                                  std::to_string(v["iterations"].get<int>()) + " it.)"
-                            : "not trimmed: evaluated at the exact trim U",
-                    trimmed ? w : "-", eps});
+                    num(v["residual_norm_scaled"], 3) + " (" +
+                        std::to_string(v["iterations"].get<int>()) + " it.)",
+                    w, eps});
   }
+  if (evaluated.contains("first_order"))
+    for (const auto& [name, v] : evaluated["first_order"].items()) {
+      const json& e = v["evaluated_at"];
+      rows.push_back({"first order, " + name + " (not trimmed: evaluated at the exact trim U)",
+                      num(e["U"]), num(e["U_total"]), num(e["U_relative_to_eq19"].get<double>() * 100, 4),
+                      num(e["residual_norm_scaled"], 3) +
+                          (e["equilibrium"].get<bool>() ? " (an equilibrium)" : " (not an equilibrium)"),
+                      "-", "-"});
+    }
   for (const auto& [key, label] : kHigherOrderSections) {
     if (!t.contains(key)) continue;
     const json& v = t[key];
@@ -176,8 +183,7 @@ void stabilitySection(Document& d, const json& s) {
     for (const auto& r : v["A_error"])
       for (const auto& e : r) me = std::max(me, e.get<double>());
     max_err = formatNumber(me, 3);
-    d.paragraph("Verdict: " + v["verdict"].get<std::string>() +
-                (v["verdict_resolved"].get<bool>() ? "" : " (not resolved by the accuracy of A)") +
+    d.paragraph("Verdict: " + v.value("verdict_text", v["verdict"].get<std::string>()) +
                 ". Largest entry error of A: " + max_err + ".");
   }
 }
@@ -264,7 +270,9 @@ void comparisonSection(Document& d, const json& c) {
     std::string mus;
     for (const auto& m : sym ? r["multipliers_symmetric"] : r["multipliers"])
       mus += (mus.empty() ? "" : "; ") + cplx(m, 4);
-    rows.push_back({r["label"].get<std::string>(), num(r["U_trim"]),
+    rows.push_back({r["label"].get<std::string>() +
+                        (r.value("trimmed", true) ? "" : " (evaluated at this U, not trimmed)"),
+                    num(r["U"]),
                     r.contains("A63") ? pm(r["A63"], r["A63_error"]) : "-",
                     r.contains("A66") ? pm(r["A66"], r["A66_error"]) : "-",
                     eigenList(sym ? r["eigenvalues_symmetric"] : r["eigenvalues"]), mus,
@@ -432,7 +440,7 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
     d.list(items);
   }
   modelSection(d, m);
-  trimSection(d, report["trim"]);
+  trimSection(d, report["trim"], report.value("evaluated_at", json::object()));
   stabilitySection(d, report["stability"]);
   higherOrderSection(d, report["stability"]);
   if (report.contains("floquet")) floquetSection(d, report["floquet"]);

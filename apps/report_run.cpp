@@ -72,8 +72,13 @@ nlohmann::json comparisonRow(const MethodAnalysis& m, const nlohmann::json& st, 
   r["method"] = m.name;
   r["label"] = m.label;
   r["order"] = 1;
-  r["U_trim"] = st["U_trim"];
-  r["U_trim_relative_to_eq19"] = st["U_trim_relative_to_eq19"];
+  // A method that is evaluated at another method's trim (the smoothed series) has no trim of its
+  // own: its row says at which U it was evaluated.
+  const bool trimmed = !st.contains("evaluated_at");
+  r["trimmed"] = trimmed;
+  r["U"] = trimmed ? st["U_trim"] : st["evaluated_at"]["U"];
+  r["U_relative_to_eq19"] =
+      trimmed ? st["U_trim_relative_to_eq19"] : st["evaluated_at"]["U_relative_to_eq19"];
   if (st.contains("A_symmetric")) {
     r["A63"] = st["A_symmetric"][5][2];
     r["A63_error"] = st["A_symmetric_error"][5][2];
@@ -89,6 +94,23 @@ nlohmann::json comparisonRow(const MethodAnalysis& m, const nlohmann::json& st, 
   r["verdict"] = st["verdict"];
   r["seconds"] = m.seconds;
   return r;
+}
+
+// Timings differ from run to run and nothing else in report.json may: every "seconds" key of a
+// section moves under timings_seconds, named by its JSON path, so that two runs (any --jobs)
+// are byte-identical outside that one key.
+void moveTimings(nlohmann::json& node, const std::string& path, nlohmann::json& timings) {
+  if (node.is_object()) {
+    if (node.contains("seconds") && node["seconds"].is_number()) {
+      timings[path.empty() ? "seconds" : path] = node["seconds"];
+      node.erase("seconds");
+    }
+    for (auto& [key, value] : node.items())
+      moveTimings(value, path.empty() ? key : path + "/" + key, timings);
+  } else if (node.is_array()) {
+    for (size_t i = 0; i < node.size(); ++i)
+      moveTimings(node[i], path + "/" + std::to_string(i), timings);
+  }
 }
 
 }  // namespace
@@ -137,7 +159,8 @@ ReportData calcReport(const ReportOptions& o,
     nlohmann::json t = trimJson(m.result.trim);
     t["model"] = o.model;
     t["trimmed"] = m.result.trimmed;
-    trim["first_order"][m.name] = t;
+    // Only solved equilibria sit under "trim"; a point evaluated at a given U has its own key.
+    (m.result.trimmed ? trim["first_order"] : j["evaluated_at"]["first_order"])[m.name] = t;
     stab["first_order"][m.name] = st;
     cmp.push_back(comparisonRow(m, st, T));
     timings["first_order_" + m.name] = m.seconds;
@@ -190,8 +213,9 @@ ReportData calcReport(const ReportOptions& o,
         r["method"] = key;
         r["label"] = std::string(order == 2 ? "second" : "third") + " order, " + method_label;
         r["order"] = order;
-        r["U_trim"] = h["U_trim"];
-        r["U_trim_relative_to_eq19"] = h["U_trim_relative_to_eq19"];
+        r["trimmed"] = true;
+        r["U"] = h["U_trim"];
+        r["U_relative_to_eq19"] = h["U_trim_relative_to_eq19"];
         if (h.contains("A_symmetric")) {
           r["A63"] = h["A_symmetric"][5][2];
           r["A63_error"] = h["A_symmetric_error"][5][2];
@@ -234,8 +258,9 @@ ReportData calcReport(const ReportOptions& o,
     r["method"] = "floquet";
     r["label"] = "Floquet (periodic orbit)";
     r["order"] = nullptr;
-    r["U_trim"] = fj["U"];
-    r["U_trim_relative_to_eq19"] = j["trim"]["periodic_orbit"]["U_trim_relative_to_eq19"];
+    r["trimmed"] = true;
+    r["U"] = fj["U"];
+    r["U_relative_to_eq19"] = j["trim"]["periodic_orbit"]["U_trim_relative_to_eq19"];
     if (fj.contains("A_floquet_symmetric")) {
       r["A63"] = fj["A_floquet_symmetric"][5][2];
       r["A63_error"] = fj["A_floquet_symmetric_error"][5][2];
@@ -377,6 +402,7 @@ ReportData calcReport(const ReportOptions& o,
   j["validity"] = validity;
 
   timings["total"] = since(t_all);
+  moveTimings(j, "", timings);
   j["timings_seconds"] = timings;
   j["settings"] = settings;
   return out;

@@ -6,7 +6,7 @@ set_target_properties(flapbody_averaging_core PROPERTIES EXPORT_NAME averaging_c
 target_include_directories(flapbody_averaging_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flapbody>)
-target_link_libraries(flapbody_averaging_core PUBLIC flapbody_options Eigen3::Eigen)
+target_link_libraries(flapbody_averaging_core PUBLIC flapbody_options flapbody_linalg Eigen3::Eigen)
 install(TARGETS flapbody_averaging_core EXPORT flapbodyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flapbody/averaging/core

@@ -9,7 +9,7 @@ if(FLAPBODY_PERIODIC_CORE_SOURCES)
   target_include_directories(flapbody_periodic_core PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flapbody>)
-  target_link_libraries(flapbody_periodic_core PUBLIC flapbody_options Eigen3::Eigen)
+  target_link_libraries(flapbody_periodic_core PUBLIC flapbody_options flapbody_linalg Eigen3::Eigen)
   install(TARGETS flapbody_periodic_core EXPORT flapbodyTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flapbody/periodic/core

@@ -64,4 +64,9 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
   return h;
 }
 
+double calcFlapAmplitude(const HoverFigures& h, double U) {
+  if (!h.available || !(h.I_F > 0) || !(h.omega > 0)) return 0.0;
+  return std::abs(U) * h.num_actuated / (h.I_F * h.omega * h.omega);
+}
+
 }  // namespace flapbody

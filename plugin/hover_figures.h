@@ -43,4 +43,15 @@ struct HoverFigures {
 /// Computes the figures (cost: one mass matrix).
 HoverFigures calcHoverFigures(const FlapModel& model);
 
+/// The flap semi-amplitude [rad] that an input amplitude U per actuated joint [N m] drives in
+/// the wings' harmonic response, U_total / (I_F omega^2): the relation behind eq. 19 (inertia
+/// dominates the flap at the wingbeat frequency). 0 when the figures are not available.
+double calcFlapAmplitude(const HoverFigures& h, double U);
+
+/// Above this flap semi-amplitude [rad] the stroke sweeps more than a full turn: no wing does
+/// that, and the harmonic start and the trim would chase it for minutes.
+inline constexpr double kMaxFlapSemiAmplitude = 3.14159265358979323846;
+/// Above this one [rad] the two strokes overlap (over 90 deg each side): physically doubtful.
+inline constexpr double kDoubtfulFlapSemiAmplitude = 3.14159265358979323846 / 2;
+
 }  // namespace flapbody

@@ -171,86 +171,153 @@ class ExtensionReader {
   std::string label_;
 };
 
+// Attributes a reader does not know are refused rather than ignored: a misspelt name
+// ("pitchaxis") would otherwise leave its default in place without a word.
+void requireKnownAttributes(const ExtensionReader& r, const tinyxml2::XMLElement* e,
+                            const std::vector<const char*>& known) {
+  for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
+    const std::string name = a->Name();
+    bool found = false;
+    std::string list;
+    for (const char* k : known) {
+      found = found || name == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!found) r.fail(a->Name(), "is not an attribute of this element (known: " + list + ")");
+  }
+}
+
+void readEnvironment(const tinyxml2::XMLElement* e, ModelDescription& d) {
+  ExtensionReader r(d.file, e, "<flapbody:environment>");
+  requireKnownAttributes(r, e, {"gravity", "air_density", "wind"});
+  d.environment.gravity = r.getDouble("gravity", 9.81);
+  if (d.environment.gravity < 0)
+    r.fail("gravity", "value " + formatNumber(d.environment.gravity) +
+                          " must be >= 0 (it acts along -z)");
+  d.environment.air_density = r.getDouble("air_density", 1.225);
+  if (d.environment.air_density < 0)
+    r.fail("air_density", "value " + formatNumber(d.environment.air_density) + " must be >= 0");
+  if (r.has("wind")) {
+    auto w = r.getDoubles("wind");
+    if (w.size() != 3) r.fail("wind", "needs three components (m/s, world frame)");
+    d.environment.wind = {w[0], w[1], w[2]};
+  }
+}
+
+void readStroke(const tinyxml2::XMLElement* e, ModelDescription& d) {
+  ExtensionReader r(d.file, e, "<flapbody:stroke>");
+  requireKnownAttributes(r, e,
+                         {"frequency", "alpha_m_deg", "actuated", "amplitude", "bias",
+                          "harmonics_cos", "harmonics_sin"});
+  StrokeDescription s;
+  s.frequency = r.getPositive("frequency");
+  if (s.frequency > kMaxStrokeFrequency)
+    r.fail("frequency", "value " + formatNumber(s.frequency) + " Hz is above " +
+                            formatNumber(kMaxStrokeFrequency) + " Hz (no flapping flyer beats so fast)");
+  const double alpha_deg = r.getDouble("alpha_m_deg", 30.0);
+  if (!(alpha_deg >= 0 && alpha_deg <= 90))
+    r.fail("alpha_m_deg", "value " + formatNumber(alpha_deg) + " must lie in [0, 90]");
+  s.alpha_m = alpha_deg * M_PI / 180.0;
+  s.actuated = r.getWords("actuated");
+  if (s.actuated.empty()) r.fail("actuated", "lists no joint");
+  if (r.has("amplitude")) s.amplitude = r.getDouble("amplitude");
+  s.bias = r.getDouble("bias", 0.0);
+  s.harmonics_cos = r.getDoubles("harmonics_cos");
+  s.harmonics_sin = r.getDoubles("harmonics_sin");
+  d.stroke = s;
+}
+
+// The planform: length, area and the Beta chord distribution's moments (docs/MODEL_FILE.md).
+void readPlanform(const ExtensionReader& r, WingDescription& w) {
+  w.length = r.getPositive("length");
+  w.area = r.getPositive("area");
+  w.r1_hat = r.getDouble("r1_hat");
+  w.r2_hat = r.getDouble("r2_hat");
+  if (!(w.r1_hat > 0 && w.r1_hat < 1))
+    r.fail("r1_hat", "value " + formatNumber(w.r1_hat) + " must lie in (0, 1)");
+  if (!(w.r2_hat > w.r1_hat && w.r2_hat < 1))
+    r.fail("r2_hat", "value " + formatNumber(w.r2_hat) + " must satisfy r1_hat (" +
+                         formatNumber(w.r1_hat) + ") < r2_hat < 1");
+  const double bracket =
+      w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
+  if (!(bracket > 0))
+    r.fail("r2_hat", "value " + formatNumber(w.r2_hat) +
+                         " too large for r1_hat: the Beta chord parameters are not positive");
+}
+
+void readWing(const tinyxml2::XMLElement* e, ModelDescription& d) {
+  const char* nm = e->Attribute("name");
+  const char* ln = e->Attribute("link");
+  const std::string label =
+      std::string("<flapbody:wing name='") + (nm ? nm : (ln ? ln : "?")) + "'>";
+  ExtensionReader r(d.file, e, label);
+  requireKnownAttributes(r, e,
+                         {"name", "link", "flap_joint", "schedule", "pitch_joint", "length",
+                          "area", "r1_hat", "r2_hat", "pitch_axis", "velocity_point",
+                          "force_point", "C_La", "quadrature_nodes"});
+  WingDescription w;
+  w.link = r.getString("link");
+  w.name = r.getString("name", w.link.c_str());
+  for (const WingDescription& other : d.wings)
+    if (other.name == w.name) r.fail("name", "value " + quote(w.name) + " names two wings");
+  w.flap_joint = r.getString("flap_joint");
+  const std::string sched = r.getString("schedule", "reversal");
+  if (sched == "reversal")
+    w.schedule = PitchSchedule::Reversal;
+  else if (sched == "free")
+    w.schedule = PitchSchedule::Free;
+  else
+    r.fail("schedule", "value " + quote(sched) + " is not one of 'reversal', 'free'");
+  w.pitch_joint = r.getString("pitch_joint", "");
+  if (w.schedule == PitchSchedule::Reversal && w.pitch_joint.empty())
+    r.fail("pitch_joint", "missing (required by schedule='reversal')");
+  readPlanform(r, w);
+  w.pitch_axis = r.getFraction("pitch_axis", 0.25);
+  w.velocity_point = r.getFraction("velocity_point", 0.75);
+  w.force_point = r.getFraction("force_point", 0.25);
+  if (r.has("C_La")) {
+    w.lift_slope = r.getPositive("C_La");
+    w.lift_slope_given = true;
+  }
+  const double nodes = r.getDouble("quadrature_nodes", 40.0);
+  if (!(nodes >= 3 && nodes <= 1000 && nodes == std::floor(nodes)))
+    r.fail("quadrature_nodes", "value " + formatNumber(nodes) + " must be an integer in [3, 1000]");
+  w.quadrature_nodes = static_cast<int>(nodes);
+  d.wings.push_back(w);
+}
+
+// The extension's elements are found by their prefix, so the prefix must be bound to
+// flapbody's namespace: under another URI they belong to someone else's vocabulary, and under
+// another prefix flapbody's own elements would be skipped without a word.
+void checkExtensionNamespace(const tinyxml2::XMLElement* robot, const ModelDescription& d) {
+  for (const auto* a = robot->FirstAttribute(); a; a = a->Next()) {
+    const std::string name = a->Name(), value = a->Value();
+    if (name == "xmlns:flapbody" && value != kExtensionNamespace)
+      throw ModelError(d.file, "<robot> attribute xmlns:flapbody",
+                       "binds the prefix to namespace " + quote(value) +
+                           ", not flapbody's extension namespace " + quote(kExtensionNamespace));
+    if (name.rfind("xmlns:", 0) == 0 && name != "xmlns:flapbody" && value == kExtensionNamespace)
+      throw ModelError(d.file, "<robot> attribute " + name,
+                       "binds flapbody's extension namespace to prefix " + quote(name.substr(6)) +
+                           ": flapbody reads its elements under the prefix 'flapbody:'");
+  }
+}
+
 void readExtension(const tinyxml2::XMLElement* robot, ModelDescription& d) {
+  checkExtensionNamespace(robot, d);
   int n_env = 0, n_stroke = 0;
   for (const auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag.rfind("flapbody:", 0) != 0) continue;
+    const bool once = tag == "flapbody:environment" || tag == "flapbody:stroke";
+    if (once && ++(tag == "flapbody:environment" ? n_env : n_stroke) > 1)
+      throw ModelError(d.file, "<" + tag + ">", "appears more than once");
     if (tag == "flapbody:environment") {
-      if (++n_env > 1) throw ModelError(d.file, "<" + tag + ">", "appears more than once");
-      ExtensionReader r(d.file, e, "<flapbody:environment>");
-      d.environment.gravity = r.getDouble("gravity", 9.81);
-      if (d.environment.gravity < 0) r.fail("gravity", "must be >= 0 (it acts along -z)");
-      d.environment.air_density = r.getDouble("air_density", 1.225);
-      if (d.environment.air_density < 0) r.fail("air_density", "must be >= 0");
-      if (r.has("wind")) {
-        auto w = r.getDoubles("wind");
-        if (w.size() != 3) r.fail("wind", "needs three components (m/s, world frame)");
-        d.environment.wind = {w[0], w[1], w[2]};
-      }
+      readEnvironment(e, d);
     } else if (tag == "flapbody:stroke") {
-      if (++n_stroke > 1) throw ModelError(d.file, "<" + tag + ">", "appears more than once");
-      ExtensionReader r(d.file, e, "<flapbody:stroke>");
-      StrokeDescription s;
-      s.frequency = r.getPositive("frequency");
-      const double alpha_deg = r.getDouble("alpha_m_deg", 30.0);
-      if (!(alpha_deg >= 0 && alpha_deg <= 90))
-        r.fail("alpha_m_deg", "value " + formatNumber(alpha_deg) + " must lie in [0, 90]");
-      s.alpha_m = alpha_deg * M_PI / 180.0;
-      s.actuated = r.getWords("actuated");
-      if (s.actuated.empty()) r.fail("actuated", "lists no joint");
-      if (r.has("amplitude")) s.amplitude = r.getDouble("amplitude");
-      s.bias = r.getDouble("bias", 0.0);
-      s.harmonics_cos = r.getDoubles("harmonics_cos");
-      s.harmonics_sin = r.getDoubles("harmonics_sin");
-      d.stroke = s;
+      readStroke(e, d);
     } else if (tag == "flapbody:wing") {
-      const char* nm = e->Attribute("name");
-      const char* ln = e->Attribute("link");
-      const std::string label =
-          std::string("<flapbody:wing name='") + (nm ? nm : (ln ? ln : "?")) + "'>";
-      ExtensionReader r(d.file, e, label);
-      WingDescription w;
-      w.link = r.getString("link");
-      w.name = r.getString("name", w.link.c_str());
-      w.flap_joint = r.getString("flap_joint");
-      const std::string sched = r.getString("schedule", "reversal");
-      if (sched == "reversal")
-        w.schedule = PitchSchedule::Reversal;
-      else if (sched == "free")
-        w.schedule = PitchSchedule::Free;
-      else
-        r.fail("schedule", "value " + quote(sched) + " is not one of 'reversal', 'free'");
-      w.pitch_joint = r.getString("pitch_joint", "");
-      if (w.schedule == PitchSchedule::Reversal && w.pitch_joint.empty())
-        r.fail("pitch_joint", "missing (required by schedule='reversal')");
-      w.length = r.getPositive("length");
-      w.area = r.getPositive("area");
-      w.r1_hat = r.getDouble("r1_hat");
-      w.r2_hat = r.getDouble("r2_hat");
-      if (!(w.r1_hat > 0 && w.r1_hat < 1))
-        r.fail("r1_hat", "value " + formatNumber(w.r1_hat) + " must lie in (0, 1)");
-      if (!(w.r2_hat > w.r1_hat && w.r2_hat < 1))
-        r.fail("r2_hat", "value " + formatNumber(w.r2_hat) + " must satisfy r1_hat (" +
-                             formatNumber(w.r1_hat) + ") < r2_hat < 1");
-      const double bracket =
-          w.r1_hat * (1 - w.r1_hat) / (w.r2_hat * w.r2_hat - w.r1_hat * w.r1_hat) - 1;
-      if (!(bracket > 0))
-        r.fail("r2_hat", "value " + formatNumber(w.r2_hat) +
-                             " too large for r1_hat: the Beta chord parameters are not positive");
-      w.pitch_axis = r.getFraction("pitch_axis", 0.25);
-      w.velocity_point = r.getFraction("velocity_point", 0.75);
-      w.force_point = r.getFraction("force_point", 0.25);
-      if (r.has("C_La")) {
-        w.lift_slope = r.getPositive("C_La");
-        w.lift_slope_given = true;
-      }
-      const double nodes = r.getDouble("quadrature_nodes", 40.0);
-      if (!(nodes >= 3 && nodes <= 1000 && nodes == std::floor(nodes)))
-        r.fail("quadrature_nodes",
-               "value " + formatNumber(nodes) + " must be an integer in [3, 1000]");
-      w.quadrature_nodes = static_cast<int>(nodes);
-      d.wings.push_back(w);
+      readWing(e, d);
     } else {
       throw ModelError(d.file, "<" + tag + "> (line " + std::to_string(e->GetLineNum()) + ")",
                        "unknown flapbody extension element (known: flapbody:environment, "
@@ -449,6 +516,8 @@ std::vector<std::string> checkLinksAndJoints(const std::string& file,
 ModelDescription parseModelString(const std::string& xml, const std::string& file) {
   ModelDescription d;
   d.file = file;
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ModelError(file, "file", "is empty: not a model file");
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw ModelError(file, "XML (line " + std::to_string(doc.ErrorLineNum()) + ")",

@@ -86,6 +86,14 @@ struct WingDescription {
   int quadrature_nodes = 40;
 };
 
+/// The largest stroke frequency a model may have [Hz]: a 0.1 ms wingbeat, ten times the fastest
+/// insect's; beyond it no flyer flaps and the fixed steps per period of the analyses shrink to
+/// where the time itself loses digits against the step.
+inline constexpr double kMaxStrokeFrequency = 1e4;
+
+/// The XML namespace of the <flapbody:...> elements; a file must bind the prefix flapbody to it.
+inline constexpr const char* kExtensionNamespace = "https://flapbody.github.io/urdf-extension/1";
+
 struct ModelDescription {
   std::string file;                      ///< where it was read from (for messages)
   std::string name;                      ///< <robot name>
@@ -106,7 +114,8 @@ struct ModelDescription {
 /// a link with two parent joints or a loop of links, a name urdfdom reads differently (a
 /// carriage return in it), an <inertial> urdfdom cannot read (which it would only log),
 /// a zero axis, a negative or non-finite mass, a non-physical inertia, a missing or
-/// invalid extension attribute (for example r2_hat <= r1_hat), an actuated or wing joint
+/// invalid extension attribute (for example r2_hat <= r1_hat), an attribute the element does
+/// not have (a misspelt name), the prefix flapbody bound to another namespace, an actuated or wing joint
 /// that does not exist or is not 1-DOF.
 ModelDescription readModelFile(const std::string& path);
 

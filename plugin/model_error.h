@@ -2,6 +2,7 @@
 // Errors of model input. Every message names the file, the element (link, joint,
 // extension element or attribute) and the offending value, so that a researcher can fix
 // the model without reading code. Commands turn a ModelError into a non-zero exit.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -13,6 +14,11 @@ namespace flapbody {
 /// double, so that insect-scale values (1e-7 kg m^2) are never printed as 0.000000.
 inline std::string formatNumber(double v) {
   char buf[40];
+  // A whole number reads as itself ("200", not "2e+02", which %.1g would give).
+  if (v == static_cast<double>(static_cast<long long>(v)) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
+    return buf;
+  }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, v);
     if (std::strtod(buf, nullptr) == v) break;

@@ -101,6 +101,21 @@ sb::State makeInitialState(const FlapModel& model, InitialCondition init, int se
 
 namespace {
 
+// When a stroke reversal falls on a report time, the TimeStepper returns the state right after
+// the event handler flipped the pitch sign (a Stage::Time variable), realized only through
+// Position; reading body velocities from it then throws "State Cache entry was out of date".
+// At the hawkmoth's 26 Hz reversals never land exactly on a sample; at tens of kHz the event
+// localization window is wider than the sample spacing and they do. Such a state is copied
+// and realized before anything reads it.
+const sb::State& getRealizedState(const sb::System& system, const sb::Integrator& integ,
+                                  sb::State& copy) {
+  const sb::State& s = integ.getState();
+  if (s.getSystemStage() >= sb::Stage::Acceleration) return s;
+  copy = s;
+  system.realize(copy, sb::Stage::Acceleration);
+  return copy;
+}
+
 Sample makeSample(const FlapModel& model, const sb::State& s) {
   Sample out;
   out.time = s.getTime();
@@ -194,7 +209,8 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   const double t0 = initial.getTime();
   const double weight = model.getTotalMass() * model.getGravity();
   CycleAccumulator acc;
-  Sample smp = makeSample(model, integ.getState());
+  sb::State realized;  // a copy, only where the integrator's state is not fully realized
+  Sample smp = makeSample(model, getRealizedState(system, integ, realized));
   if (opt.record_samples) res.samples.push_back(smp);
   acc.start(model, smp, flap_x);
   int cycle = 0;
@@ -215,7 +231,7 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
       throw SimulationError("integrator failed at t = " + formatNumber(integ.getTime()) +
                             " s (accuracy " + formatNumber(opt.accuracy) + "): " + e.what());
     }
-    const sb::State& s = integ.getState();
+    const sb::State& s = getRealizedState(system, integ, realized);
     const sb::Vector& y = s.getY();
     for (int i = 0; i < y.size(); ++i)
       if (!std::isfinite(y[i]))
@@ -252,7 +268,7 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   res.reversals = static_cast<int>(res.reversal_times.size());
   res.steps_taken = integ.getNumStepsTaken();
   res.steps_attempted = integ.getNumStepsAttempted();
-  res.final_state = integ.getState();
+  res.final_state = getRealizedState(system, integ, realized);
   return res;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "plugin/model_description.h"
+
 namespace flapbody {
 namespace {
 
@@ -154,7 +156,7 @@ std::string writeUrdf(const Morphology& m) {
                 "', generated from its morphology by flapbody (plugin/urdf_writer.cpp). -->");
   u.line(0, "<!-- Do not edit by hand: edit the morphology JSON and regenerate. -->");
   u.line(0, "<robot name=\"" + escapeAttribute(m.name) +
-                "\" xmlns:flapbody=\"https://flapbody.github.io/urdf-extension/1\">");
+                "\" xmlns:flapbody=\"" + std::string(kExtensionNamespace) + "\">");
   u.sources(1, m, "");
   u.comment(1,
             "Derived figures (MODEL.md \"Wing planform and mass\"; SI units; \"both\" = both "

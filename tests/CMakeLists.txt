@@ -1,4 +1,5 @@
 # One GoogleTest executable per file. Folders select what a test links:
+#   tests/linalg/*.cpp    -> the Eigen-only linear algebra shared by the cores
 #   tests/averaging/*.cpp -> the Eigen-only averaging core
 #   tests/plugin/*.cpp    -> the Simbody plugin
 #   tests/apps/*.cpp      -> plugin + the flapbody command (run through FLAPBODY_EXE)
@@ -34,6 +35,7 @@ if(FLAPBODY_SANITIZE)
   # this target builds exactly their test executables (scripts/run_sanitized_tests.sh).
   add_custom_target(flapbody_sanitized_tests)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  flapbody_add_tests(linalg flapbody::linalg)
   flapbody_add_tests(averaging flapbody::averaging_core)
   flapbody_add_tests(plugin flapbody::plugin nlohmann_json::nlohmann_json Boost::headers)
   flapbody_add_tests(periodic flapbody::periodic_core Boost::headers)
@@ -41,6 +43,7 @@ if(FLAPBODY_SANITIZE)
 endif()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+flapbody_add_tests(linalg flapbody::linalg)
 flapbody_add_tests(averaging flapbody::averaging_core)
 flapbody_add_tests(plugin flapbody::plugin nlohmann_json::nlohmann_json Boost::headers)
 flapbody_add_tests(apps flapbody::plugin nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-# The install-tree consumer test (foundation issue, item 1).
+# The install-tree consumer test (the installed package must be usable by find_package).
 add_test(NAME consumer_release_build
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer

@@ -145,6 +145,10 @@ void requireActuated(const FlapModel& model) {
 
 }  // namespace
 
+void tellProgress(const AveragingSettings& settings, const std::string& stage) {
+  if (settings.progress) settings.progress(stage);
+}
+
 AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& settings) {
   requireActuated(model);
   AveragedTrim out;
@@ -163,6 +167,12 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
       OneSidedSeriesFields::makeControlDerivativeCache({out.operating_point.head(sys.nq)});
   out.options.pullback_control_cache = MechanicalPullbackSystem::makeControlCache();
   const HoverFigures h = calcHoverFigures(model);
+  if (!settings.U && h.flap_amplitude > kMaxFlapSemiAmplitude)
+    throw std::invalid_argument(
+        model.getDescription().file + ": carrying the weight needs a flap semi-amplitude of " +
+        std::to_string(h.flap_amplitude * 180 / M_PI) +
+        " deg by eq. 19 (above 180 deg the stroke sweeps more than a full turn): the wings "
+        "cannot hover this model");
   out.U_eq19 = h.U_trim_eq19;
   const double n_act = static_cast<double>(model.getActuated().size());
   long evaluations = 0;
@@ -182,10 +192,7 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     const FirstOrderAverage a = lambda(out.state, out.U);
     out.trim.state = out.state;
     out.trim.parameters = Eigen::VectorXd::Constant(1, out.U);
-    out.trim.residual = a.average.value;
-    out.trim.residual_error = a.average.error;
-    out.trim.converged = false;
-    out.trim.stop_reason = "not trimmed (--U given)";
+    setEvaluatedResidual(out, a.average.value, a.average.error, sys.scale * scales.rate);
     out.epsilon = a.flap_excursion;
   } else if (!(h.U_trim_eq19 > 0)) {
     solveEquilibriumAtModelAmplitude(model, sys, scales, lambda, out);
@@ -216,9 +223,13 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
       to.richardson.max_levels = 2;
       to.richardson.min_levels = 2;
     }
+    tellProgress(settings, std::string("trim: solving Lambda_1 = 0 for U and the mean velocities (") +
+                               toString(out.options.method) + " method)");
     try {
       out.trim = solveTrimOrThrow(p, to);
     } catch (const TrimError& first) {
+      tellProgress(settings, "trim: a residual is left; solving again with the bias and the mean "
+                             "flap angles as unknowns (moment balance)");
       out.trim = solveWithMomentBalance(model, p, to, first, out);
     }
     out.U = out.trim.parameters[0];
@@ -239,6 +250,23 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   out.relative_difference = out.U_eq19 > 0 ? out.U / out.U_eq19 - 1 : 0;
   out.system_evaluations = evaluations;
   return out;
+}
+
+void setEvaluatedResidual(AveragedTrim& t, const Eigen::VectorXd& value,
+                          const Eigen::VectorXd& error, const Eigen::VectorXd& residual_scale) {
+  t.solved = false;
+  t.trim.residual = value;
+  t.trim.residual_error = error;
+  t.trim.scaled_residual = value.cwiseQuotient(residual_scale);
+  t.trim.residual_norm = t.trim.scaled_residual.cwiseAbs().maxCoeff();
+  t.trim.converged = false;
+  t.equilibrium = true;
+  for (int i = 0; i < value.size(); ++i) {
+    const double e = i < error.size() ? error[i] : 0.0;
+    if (std::abs(value[i]) > kEquilibriumTolerance * residual_scale[i] + e) t.equilibrium = false;
+  }
+  t.trim.stop_reason = t.equilibrium ? "evaluated at the given U: an averaged equilibrium there"
+                                     : "evaluated at the given U: not an averaged equilibrium";
 }
 
 namespace {
@@ -295,7 +323,10 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
     // is exactly zero: the heave position, on which nothing depends (detected, not declared).
     so.derivative.richardson.constant_stop_levels = 2;
   }
+  tellProgress(settings, "stability: A = D Lambda_1 at the trim (" + std::to_string(sys.size()) +
+                             " columns)");
   out.stability = analyzeStability(avg.makeField(), x, so);
+  tellProgress(settings, "stability: the Jacobians of the terms of Lambda_1");
 
   if (out.trim.options.method == AveragingMethod::Series) {
     const std::vector<StabilityTerm> terms = {

@@ -25,6 +25,9 @@
 #include "averaging/adapter/simbody_system.h"
 #include "averaging/core/first_order_averaging.h"
 #include "averaging/core/stability.h"
+#include <functional>
+#include <string>
+
 #include "averaging/core/symmetric_coordinates.h"
 #include "averaging/core/trim.h"
 #include "plugin/flap_model.h"
@@ -38,7 +41,12 @@ struct AveragingSettings {
   std::optional<double> smoothing;  ///< n [s]; implies the smoothed construction
   std::vector<std::string> at;      ///< NAME=VALUE of the operating point
   std::optional<double> U;          ///< evaluate at this U per wing instead of trimming
+  /// Told each stage of a long analysis (trim, Jacobian, term split), for progress on stderr.
+  std::function<void(const std::string&)> progress;
 };
+
+/// Calls settings.progress with `stage` when one is set.
+void tellProgress(const AveragingSettings& settings, const std::string& stage);
 
 /// Validates the combination (n > 0, --smoothing only with series, ...) and returns the
 /// core options; throws std::invalid_argument with the offending option.
@@ -66,9 +74,23 @@ struct AveragedTrim {
   /// alone left a residual (the lift's moment about the centre of mass); balance_note says so.
   bool moment_balanced = false;
   std::string balance_note;
+  /// False when the point was given (settings.U), not solved for: then trim.residual is
+  /// Lambda at that point and `equilibrium` says whether it happens to vanish there.
+  bool solved = true;
+  /// Every |Lambda_i| <= kEquilibriumTolerance * residual_scale_i + its error.
+  bool equilibrium = true;
   FirstOrderOptions options;
   long system_evaluations = 0;
 };
+
+/// Relative to the residual scale (a coordinate's scale times the flapping rate): what the trim
+/// itself converges to, so that an evaluated point that passes is as good as a trim.
+inline constexpr double kEquilibriumTolerance = 1e-9;
+
+/// Marks t as evaluated at a given point (not solved) with Lambda(x) = value +- error there;
+/// residual_scale: dimension n, the scale of each component of Lambda.
+void setEvaluatedResidual(AveragedTrim& t, const Eigen::VectorXd& value,
+                          const Eigen::VectorXd& error, const Eigen::VectorXd& residual_scale);
 
 /// The input of a trim: its U and its bias.
 PeriodicInput makeInput(const FlapModel& model, const AveragedTrim& trim);

@@ -212,8 +212,20 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
     out.trim_relative_to_first_order_balance = out.trim.U / out.first_order_balance_U - 1;
   }
   const Eigen::VectorXd& x = out.trim.state;
+  tellProgress(settings.averaging, "stability: Lambda_1..Lambda_" + std::to_string(order) +
+                                       " and their Jacobians at the operating point");
   out.analysis = exact ? pullback->analyze(x, makeInput(model, out.trim), order)
                        : series->analyze(x, makeInput(model, out.trim), order);
+  if (!out.trimmed) {
+    // At a given U the residual that matters is the whole order-k field's, not Lambda_1's.
+    Eigen::VectorXd value = Eigen::VectorXd::Zero(sys.size());
+    Eigen::VectorXd error = Eigen::VectorXd::Zero(sys.size());
+    for (const auto& term : out.analysis.lambda) {
+      value += term.value;
+      if (term.error.size()) error += term.error.cwiseAbs();
+    }
+    setEvaluatedResidual(out.trim, value, error, sys.scale * scales.rate);
+  }
 
   StabilityOptions so;
   so.coordinate_names = sys.names;

@@ -1,5 +1,7 @@
 #include "averaging/core/stability.h"
 
+#include "linalg/eigenvalue_bounds.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,7 +14,6 @@ namespace flapbody::averaging {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("stability: " + message);
@@ -107,36 +108,24 @@ StabilityResult analyzeJacobian(const MatrixEstimate& jacobian, const StabilityO
   require(scale.size() == n && (scale.array() > 0).all() && scale.allFinite(),
           "label_scale needs n entries > 0");
 
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(a, true);
-  require(solver.info() == Eigen::Success, "the eigensolver did not converge");
-  const Eigen::VectorXcd values = solver.eigenvalues();
-  const Eigen::MatrixXcd vectors = solver.eigenvectors();
-  // Left eigenvectors: rows of V^-1 (y_k^H = row k), y_k^H x_k = 1.
-  Eigen::FullPivLU<Eigen::MatrixXcd> lu(vectors);
-  const bool invertible = lu.rcond() > 1e3 * kEps;
-  const Eigen::MatrixXcd inverse =
-      invertible ? Eigen::MatrixXcd(lu.inverse()) : Eigen::MatrixXcd::Zero(n, n);
-  const double a_norm = a.norm();
-
+  linalg::EigenvalueBoundOptions bo;
+  bo.safety_factor = o.error_safety_factor;
+  std::vector<linalg::EigenvalueBound> bounds;
+  try {
+    bounds = linalg::calcEigenvalueBounds(a, a_error, bo);
+  } catch (const std::runtime_error&) {
+    require(false, "the eigensolver did not converge");
+  }
   std::vector<StabilityMode> modes(n);
   for (int k = 0; k < n; ++k) {
     StabilityMode& m = modes[k];
-    m.eigenvalue = values(k);
-    m.eigenvector = vectors.col(k);
-    if (invertible) {
-      m.left_eigenvector = inverse.row(k).adjoint();  // y = (row k)^H
-      const double kappa = m.left_eigenvector.norm() * m.eigenvector.norm() /
-                           std::abs(m.left_eigenvector.dot(m.eigenvector));
-      m.condition = kappa;
-      const double first_order =
-          (m.left_eigenvector.cwiseAbs().transpose() * a_error * m.eigenvector.cwiseAbs())(0, 0) /
-          std::abs(m.left_eigenvector.dot(m.eigenvector));
-      m.error = o.error_safety_factor * first_order + n * kEps * a_norm * kappa;
-    } else {
-      m.left_eigenvector = Eigen::VectorXcd::Zero(n);
-      m.condition = kInf;
-      m.error = kInf;
-    }
+    const linalg::EigenvalueBound& b = bounds[k];
+    m.eigenvalue = b.value;
+    m.eigenvector = b.right;
+    m.left_eigenvector = b.left;
+    m.condition = b.condition;
+    m.error = b.error;
+    m.error_kind = b.kind;
     labelMode(m, scale, r.coordinate_names, o);
   }
   std::stable_sort(modes.begin(), modes.end(), [](const StabilityMode& p, const StabilityMode& q) {
@@ -157,14 +146,17 @@ StabilityResult analyzeJacobian(const MatrixEstimate& jacobian, const StabilityO
     r.eigenvalues(k) = m.eigenvalue;
     r.eigenvalue_errors(k) = m.error;
     m.neutral = std::abs(m.eigenvalue) <= r.neutral_threshold;
-    m.sign_resolved = std::abs(m.eigenvalue.real()) > m.error;
+    // A real part inside its error bar (or inside the tolerance) has no sign: such a mode is
+    // marginal, whatever the rounding left in Re.
+    const double band = std::max(m.error, o.stability_tolerance);
+    m.sign_resolved = std::abs(m.eigenvalue.real()) > band;
     if (m.neutral) {
       r.neutral_modes.push_back(k);
       continue;
     }
     if (!m.sign_resolved) r.verdict_resolved = false;
-    if (m.eigenvalue.real() > o.stability_tolerance) ++r.unstable_count;
-    if (!(m.eigenvalue.real() < -o.stability_tolerance)) all_decaying = false;
+    if (m.eigenvalue.real() > band) ++r.unstable_count;
+    if (!(m.eigenvalue.real() < -band)) all_decaying = false;
   }
   r.modes = std::move(modes);
   r.verdict = r.unstable_count > 0 ? StabilityVerdict::Unstable
@@ -185,14 +177,51 @@ std::string formatStability(const StabilityResult& r) {
     if (!m.neutral && !m.sign_resolved) s << "  sign of Re not resolved";
     s << "\n";
   }
-  s << "verdict: " << toString(r.verdict);
+  s << "verdict: " << formatVerdict(r);
   if (!r.neutral_modes.empty()) {
     s << " apart from " << r.neutral_modes.size()
       << " neutral mode(s) (|lambda| <= " << formatNumber(r.neutral_threshold, 3) << "):";
     for (int k : r.neutral_modes) s << " [" << r.modes[k].label << "]";
   }
-  if (r.unstable_count > 0) s << "; " << r.unstable_count << " unstable eigenvalue(s)";
-  if (!r.verdict_resolved) s << "; not resolved by the accuracy of A";
+  return s.str();
+}
+
+const char* toString(ModeGrowth growth) {
+  switch (growth) {
+    case ModeGrowth::Growing:
+      return "growing";
+    case ModeGrowth::Decaying:
+      return "decaying";
+    case ModeGrowth::Marginal:
+      return "marginal";
+    case ModeGrowth::Neutral:
+      return "neutral";
+  }
+  return "?";
+}
+
+ModeGrowth getGrowth(const StabilityMode& m) {
+  if (m.neutral) return ModeGrowth::Neutral;
+  if (!m.sign_resolved) return ModeGrowth::Marginal;
+  return m.eigenvalue.real() > 0 ? ModeGrowth::Growing : ModeGrowth::Decaying;
+}
+
+std::string formatVerdict(const StabilityResult& r) {
+  std::ostringstream s;
+  s << toString(r.verdict);
+  std::vector<std::string> parts;
+  if (r.unstable_count > 0) parts.push_back(std::to_string(r.unstable_count) + " growing mode(s)");
+  int marginal = 0;
+  std::string labels;
+  for (const StabilityMode& m : r.modes) {
+    if (getGrowth(m) != ModeGrowth::Marginal) continue;
+    labels += (marginal++ ? ", " : "") + m.label;
+  }
+  if (marginal > 0)
+    parts.push_back(std::to_string(marginal) + " mode(s) with Re inside the error bar [" + labels +
+                    "]");
+  for (size_t k = 0; k < parts.size(); ++k) s << (k ? "; " : " (") << parts[k];
+  if (!parts.empty()) s << ")";
   return s.str();
 }
 

@@ -12,16 +12,15 @@
 // exact pullback, orders 1-3) does not matter here.
 //
 // Eigenvalues. Eigen::EigenSolver of A; eigenvalues complex, sorted by real part descending
-// (ties: imaginary part descending, so +i before -i). Error estimate of each eigenvalue by
-// first-order perturbation theory: for a simple eigenvalue lambda with right eigenvector x and
-// left eigenvector y (y^H A = lambda y^H), a perturbation dA moves it by y^H dA x / (y^H x) +
-// O(|dA|^2); for any dA with |dA_ij| <= A_error_ij,
+// (ties: imaginary part descending, so +i before -i). The error estimate of each eigenvalue comes
+// from linalg/eigenvalue_bounds.h: first-order perturbation theory for a simple eigenvalue with
+// right eigenvector x and left eigenvector y (for any dA with |dA_ij| <= A_error_ij,
 //   |d lambda| <= |y|^T A_error |x| / |y^H x|        (|.| entrywise),
-// reported times error_safety_factor (second-order terms), plus the rounding of the
-// eigensolver, n eps |A|_F kappa (kappa = |y|_2 |x|_2 / |y^H x|, the eigenvalue's condition
-// number, also reported). Left eigenvectors are the rows of V^-1 (V = right eigenvectors), so
-// y^H x = 1. Limits: first order only; for a defective (Jordan) eigenvalue the true
-// perturbation is O(|dA|^(1/m)) and V is singular: kappa and the error are then infinite.
+// times error_safety_factor, plus the eigensolver's rounding n eps |A|_F kappa, kappa the
+// condition number), and a sampled bound (perturbed copies of A) for a defective or clustered
+// eigenvalue, where first-order theory fails (a Jordan block moves by O(|dA|^(1/m))). Each
+// eigenvalue's left eigenvector is found on its own, so a cyclic coordinate's Jordan block at 0
+// no longer makes every other eigenvalue's error infinite.
 //
 // Mode labels. Each eigenvector is scaled coordinatewise, w_i = v_i / label_scale_i (the size of
 // a change of x_i that matters: metres and radians compare through it), normalized so that the
@@ -34,12 +33,13 @@
 // Neutral eigenvalues and verdict. An eigenvalue is neutral when |lambda| <= max(
 // neutral_absolute_tolerance, neutral_relative_tolerance * max_k |lambda_k|) (a free position:
 // the height z, the antisymmetric flap offset). The verdict ignores neutral eigenvalues, which
-// are listed separately (neutral_modes), never hidden:
-//   Stable   every non-neutral eigenvalue has Re < -stability_tolerance,
-//   Unstable some non-neutral eigenvalue has Re > stability_tolerance,
-//   Marginal otherwise (some non-neutral eigenvalue with |Re| <= stability_tolerance).
-// verdict_resolved is false when some non-neutral eigenvalue has |Re| <= its error estimate: the
-// sign of its real part is not settled by the accuracy of A.
+// are listed separately (neutral_modes), never hidden. With the band b = max(error,
+// stability_tolerance) of each non-neutral eigenvalue:
+//   Stable   every non-neutral eigenvalue has Re < -b,
+//   Unstable some non-neutral eigenvalue has Re > b,
+//   Marginal otherwise: some real part lies inside its band, so its sign is not settled by the
+//            accuracy of A (sign_resolved false, verdict_resolved false). A verdict is never
+//            decided by the rounding of a real part.
 //
 // Term split. Lambda = sum_k c_k Lambda_k (StabilityTerm): the Jacobian of each term by
 // calcJacobian, their sum (which equals A up to the errors: checkTermSplit), and per entry which
@@ -58,6 +58,7 @@
 #include "averaging/core/numerical_derivative.h"
 #include "averaging/core/series_averaging.h"
 #include "averaging/core/vector_field.h"
+#include "linalg/eigenvalue_bounds.h"
 
 namespace flapbody::averaging {
 
@@ -94,8 +95,10 @@ struct StabilityMode {
   std::vector<int> dominant;  ///< coordinate indices, largest participation first
   std::string label;          ///< dominant names joined with " + "
   bool neutral = false;
-  /// |Re| > error: the sign of the real part is settled by the accuracy of A.
+  /// |Re| > max(error, stability_tolerance): the sign of the real part is settled.
   bool sign_resolved = true;
+  /// How the error was found (first-order theory, or sampling for a defective eigenvalue).
+  linalg::BoundKind error_kind = linalg::BoundKind::FirstOrder;
 };
 
 struct StabilityResult {
@@ -121,6 +124,16 @@ StabilityResult analyzeJacobian(const MatrixEstimate& jacobian,
 
 /// Multi-line report: every eigenvalue with error, label, flags; the verdict and neutral modes.
 std::string formatStability(const StabilityResult& result);
+
+/// A mode's fate: Re above its band, below it, inside it, or a neutral eigenvalue.
+enum class ModeGrowth { Growing, Decaying, Marginal, Neutral };
+/// "growing", "decaying", "marginal", "neutral".
+const char* toString(ModeGrowth growth);
+ModeGrowth getGrowth(const StabilityMode& mode);
+
+/// "unstable (2 growing mode(s); 1 mode(s) with Re inside the error bar [w])": the verdict with
+/// the modes that decide it and those whose sign is not settled.
+std::string formatVerdict(const StabilityResult& result);
 
 /// One term c * Lambda_k of Lambda with a name ("A_d", "A_c", "Lambda_2", ...).
 struct StabilityTerm {

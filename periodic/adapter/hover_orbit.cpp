@@ -92,6 +92,12 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
   if (out.trimmed && !(out.U_guess > 0))
     throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
                                 formatShort(h.U_trim_eq19) + " N m): give --U or a guess");
+  if (calcFlapAmplitude(h, out.U_guess) > kMaxFlapSemiAmplitude)
+    throw std::invalid_argument(
+        model.getDescription().file + ": U = " + formatShort(out.U_guess) +
+        " N m needs a flap semi-amplitude of " +
+        formatShort(calcFlapAmplitude(h, out.U_guess) * 180 / M_PI) +
+        " deg (above 180 deg the stroke sweeps more than a full turn): no periodic hover");
   map.setAmplitude(out.U_guess);
 
   // Initial guess of the state.

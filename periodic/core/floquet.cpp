@@ -1,5 +1,7 @@
 #include "periodic/core/floquet.h"
 
+#include "linalg/eigenvalue_bounds.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,10 +36,10 @@ const char* toString(FloquetVerdict verdict) {
       return "stable";
     case FloquetVerdict::Unstable:
       return "unstable";
-    case FloquetVerdict::Undecided:
-      return "undecided";
+    case FloquetVerdict::Marginal:
+      return "marginal";
   }
-  return "undecided";
+  return "marginal";
 }
 
 std::complex<double> floquetExponent(std::complex<double> mu, double period) {
@@ -117,43 +119,32 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
 
   FloquetAnalysis out;
   out.period = options.period;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(phi, true);
-  if (es.info() != Eigen::Success)
+  linalg::EigenvalueBoundOptions bo;
+  bo.safety_factor = 1.0;  // the verdict's margin_factor carries the safety
+  std::vector<linalg::EigenvalueBound> bounds;
+  try {
+    bounds = linalg::calcEigenvalueBounds(phi, error, bo);
+  } catch (const std::runtime_error&) {
     throw std::runtime_error("analyzeFloquet: the eigensolver did not converge");
-  const Eigen::VectorXcd mu = es.eigenvalues();
-  Eigen::MatrixXcd V = es.eigenvectors();
-  for (int i = 0; i < n; ++i) V.col(i).normalize();
-  Eigen::FullPivLU<Eigen::MatrixXcd> lu(V);
-  const bool invertible = lu.isInvertible();
-  Eigen::MatrixXcd Vinv;
-  if (invertible) Vinv = lu.inverse();
-  const double eps = std::numeric_limits<double>::epsilon();
-  const double phi_norm = phi.norm();
-
+  }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const double ma = std::abs(mu(a)), mb = std::abs(mu(b));
+    const double ma = std::abs(bounds[a].value), mb = std::abs(bounds[b].value);
     if (ma != mb) return ma > mb;
-    return mu(a).imag() > mu(b).imag();
+    return bounds[a].value.imag() > bounds[b].value.imag();
   });
   for (int idx : order) {
+    const linalg::EigenvalueBound& b = bounds[idx];
     FloquetMultiplier f;
-    f.mu = mu(idx);
+    f.mu = b.value;
     f.modulus = std::abs(f.mu);
     f.exponent = f.modulus > 0.0 ? floquetExponent(f.mu, options.period)
                                  : std::complex<double>(-std::numeric_limits<double>::infinity());
-    f.eigenvector = V.col(idx);
-    if (invertible) {
-      const Eigen::VectorXd ay = Vinv.row(idx).transpose().cwiseAbs();
-      const Eigen::VectorXd ax = V.col(idx).cwiseAbs();
-      f.condition = Vinv.row(idx).norm() * V.col(idx).norm();
-      f.error = ay.dot(error * ax) + n * eps * phi_norm * f.condition;
-    } else {
-      f.condition = std::numeric_limits<double>::infinity();
-      f.error = std::numeric_limits<double>::infinity();
-    }
-    if (!std::isfinite(f.error)) f.error = std::numeric_limits<double>::infinity();
+    f.eigenvector = b.right;
+    f.condition = b.condition;
+    f.error = b.error;
+    f.error_kind = b.kind;
     out.multipliers.push_back(std::move(f));
   }
 
@@ -227,85 +218,29 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
   for (const NeutralReport& r : out.neutral)
     out.trivial_multiplier_error = std::max(out.trivial_multiplier_error, r.multiplier_error);
 
-  // Verdict over the non-neutral multipliers (sorted by modulus: the first one leads).
+  // Verdict over the non-neutral multipliers (sorted by modulus: the first one leads). Any one
+  // outside the unit circle by more than its band makes the orbit unstable; stable needs every
+  // one inside by more than its band; anything else is marginal.
+  bool all_inside = true, any_outside = false;
   for (int i = 0; i < n; ++i) {
-    if (out.multipliers[i].neutral) continue;
-    out.leading_index = i;
-    out.leading_modulus = out.multipliers[i].modulus;
-    out.leading_error = out.multipliers[i].error;
-    break;
+    const FloquetMultiplier& f = out.multipliers[i];
+    if (f.neutral) continue;
+    if (out.leading_index < 0) {
+      out.leading_index = i;
+      out.leading_modulus = f.modulus;
+      out.leading_error = f.error;
+    }
+    const double band = options.margin_factor * f.error;
+    if (f.modulus - band > 1.0) any_outside = true;
+    if (!(f.modulus + band < 1.0)) all_inside = false;
   }
   if (out.leading_index >= 0) {
     out.margin = 1.0 - out.leading_modulus;
-    const double band = options.margin_factor * out.leading_error;
-    if (out.leading_modulus + band < 1.0)
-      out.verdict = FloquetVerdict::Stable;
-    else if (out.leading_modulus - band > 1.0)
-      out.verdict = FloquetVerdict::Unstable;
-    else
-      out.verdict = FloquetVerdict::Undecided;
+    out.verdict = any_outside  ? FloquetVerdict::Unstable
+                  : all_inside ? FloquetVerdict::Stable
+                               : FloquetVerdict::Marginal;
   }
   out.logarithm = realLogarithm(phi, options.period, options.negative_axis_tolerance);
-  return out;
-}
-
-std::vector<int> minimumCostAssignment(const Eigen::MatrixXd& cost) {
-  const int rows = static_cast<int>(cost.rows());
-  const int cols = static_cast<int>(cost.cols());
-  if (rows == 0 || cols == 0) return std::vector<int>(rows, -1);
-  if (!cost.allFinite()) throw std::invalid_argument("minimumCostAssignment: non-finite cost");
-  if (rows > cols) {
-    // Assign every column to a row instead, then invert.
-    const std::vector<int> by_column = minimumCostAssignment(cost.transpose());
-    std::vector<int> out(rows, -1);
-    for (int j = 0; j < cols; ++j) out[by_column[j]] = j;
-    return out;
-  }
-  // Hungarian method with potentials (shortest augmenting paths), 1-based internally.
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(rows + 1, 0.0), v(cols + 1, 0.0);
-  std::vector<int> p(cols + 1, 0), way(cols + 1, 0);
-  for (int i = 1; i <= rows; ++i) {
-    p[0] = i;
-    int j0 = 0;
-    std::vector<double> minv(cols + 1, inf);
-    std::vector<bool> used(cols + 1, false);
-    do {
-      used[j0] = true;
-      const int i0 = p[j0];
-      double delta = inf;
-      int j1 = 0;
-      for (int j = 1; j <= cols; ++j) {
-        if (used[j]) continue;
-        const double cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
-        if (cur < minv[j]) {
-          minv[j] = cur;
-          way[j] = j0;
-        }
-        if (minv[j] < delta) {
-          delta = minv[j];
-          j1 = j;
-        }
-      }
-      for (int j = 0; j <= cols; ++j) {
-        if (used[j]) {
-          u[p[j]] += delta;
-          v[j] -= delta;
-        } else {
-          minv[j] -= delta;
-        }
-      }
-      j0 = j1;
-    } while (p[j0] != 0);
-    do {
-      const int j1 = way[j0];
-      p[j0] = p[j1];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  std::vector<int> out(rows, -1);
-  for (int j = 1; j <= cols; ++j)
-    if (p[j] != 0) out[p[j] - 1] = j - 1;
   return out;
 }
 

@@ -6,14 +6,13 @@
 // Multipliers and exponents. mu_i = eig(Phi) (Eigen::EigenSolver), sorted by modulus
 // descending (ties: imaginary part descending). Exponents lambda_i = ln(mu_i) / T with the
 // principal branch of the complex logarithm: Im lambda_i in (-pi/T, pi/T] (the imaginary part
-// of a Floquet exponent is defined modulo 2 pi / T). Error of each multiplier by first-order
-// perturbation theory from the entrywise error E of Phi (monodromy.h): with right eigenvector x
-// and left eigenvector y (rows of V^-1, so y^H x = 1),
-//   |d mu| <= |y|^T E |x|        (|.| entrywise),
-// plus the eigensolver's rounding n eps ||Phi||_F kappa (kappa = ||y|| ||x||, the condition
-// number). Limits: first order; for a defective (Jordan) multiplier the perturbation is
-// O(|E|^(1/k)) and kappa is huge: the error reported is then large, which is the truth.
-//
+// of a Floquet exponent is defined modulo 2 pi / T). Error of each multiplier from the
+// entrywise error E of Phi (monodromy.h) by linalg/eigenvalue_bounds.h: first-order
+// perturbation theory for a simple multiplier (|d mu| <= |y|^T E |x| / |y^H x| plus the
+// eigensolver's rounding n eps ||Phi||_F kappa), a sampled bound for a defective one (a cyclic
+// coordinate's Jordan pair at mu = 1, where the perturbation is O(|E|^(1/2))). Each
+// multiplier's left eigenvector is found on its own, so a Jordan pair at 1 does not make the
+// other multipliers' errors infinite.
 // Neutral directions. A symmetry of the dynamics makes Phi - I singular: a cyclic coordinate
 // c (Phi e_c = e_c: shifting the horizontal position shifts the orbit) or a family of orbits
 // (the antisymmetric flap offset of two wings). Known directions v (NeutralDirection, in the
@@ -28,11 +27,13 @@
 // direction (named "detected <i>", direction = Re of its eigenvector).
 // trivial_multiplier_error = the largest |mu - 1| over all neutral multipliers.
 //
-// Verdict. Over the non-neutral multipliers: rho = max |mu_i|, e its error estimate.
-//   Stable    rho + margin_factor * e < 1
-//   Unstable  rho - margin_factor * e > 1
-//   Undecided otherwise (the accuracy of Phi does not settle it), or no non-neutral multiplier.
-// margin = 1 - rho (positive: stable by that much per period).
+// Verdict. Over the non-neutral multipliers, each with its error e_i:
+//   Unstable  some |mu_i| - margin_factor * e_i > 1
+//   Stable    every |mu_i| + margin_factor * e_i < 1
+//   Marginal  otherwise (a multiplier within its error bar of the unit circle: the accuracy of
+//             Phi does not settle it), or no non-neutral multiplier.
+// The leading multiplier is the largest non-neutral one; margin = 1 - its modulus (positive:
+// stable by that much per period).
 //
 // Real logarithm. A_floquet = (1/T) log Phi, the principal matrix logarithm (Eigen unsupported
 // MatrixFunctions, MatrixBase::log(), computed in complex arithmetic): the constant matrix with
@@ -67,6 +68,9 @@
 #include <string>
 #include <vector>
 
+#include "linalg/assignment.h"
+#include "linalg/eigenvalue_bounds.h"
+
 namespace flapbody::periodic {
 
 /// A direction (dimension n, coordinates of Phi) known to be neutral, with its name.
@@ -91,7 +95,8 @@ struct FloquetMultiplier {
   std::complex<double> exponent;  ///< ln(mu)/T, principal branch, Im in (-pi/T, pi/T]
   double modulus = 0.0;           ///< |mu|
   double error = 0.0;             ///< estimate of |d mu| (see the file comment)
-  double condition = 0.0;         ///< kappa = ||y|| ||x||
+  double condition = 0.0;         ///< kappa = ||y|| ||x|| / |y^H x|
+  linalg::BoundKind error_kind = linalg::BoundKind::FirstOrder;  ///< how error was found
   Eigen::VectorXcd eigenvector;   ///< right eigenvector, dimension n, unit 2-norm
   bool neutral = false;
   int neutral_index = -1;  ///< index into FloquetAnalysis::neutral, -1 if not neutral
@@ -109,8 +114,8 @@ struct NeutralReport {
   bool assigned_within_tolerance = true;
 };
 
-enum class FloquetVerdict { Stable, Unstable, Undecided };
-/// "stable", "unstable", "undecided".
+enum class FloquetVerdict { Stable, Unstable, Marginal };
+/// "stable", "unstable", "marginal".
 const char* toString(FloquetVerdict verdict);
 
 struct RealLogarithm {
@@ -126,7 +131,7 @@ struct FloquetAnalysis {
   std::vector<FloquetMultiplier> multipliers;  ///< sorted by modulus descending
   std::vector<NeutralReport> neutral;          ///< known first (in the given order), then detected
   double trivial_multiplier_error = 0.0;       ///< max |mu - 1| over neutral multipliers
-  FloquetVerdict verdict = FloquetVerdict::Undecided;
+  FloquetVerdict verdict = FloquetVerdict::Marginal;
   int leading_index = -1;  ///< the largest non-neutral multiplier (-1 if none)
   double leading_modulus = 0.0;
   double leading_error = 0.0;
@@ -171,9 +176,7 @@ std::vector<ModeMatch> matchModes(const Eigen::VectorXcd& mu, const Eigen::Vecto
                                   const Eigen::MatrixXcd& multiplier_vectors = {},
                                   const Eigen::MatrixXcd& eigenvalue_vectors = {});
 
-/// Minimum-cost assignment for a rectangular cost matrix (rows n, columns m): assignment[i] =
-/// the column of row i, or -1 when n > m and row i is left out. Exact (Hungarian, shortest
-/// augmenting paths).
-std::vector<int> minimumCostAssignment(const Eigen::MatrixXd& cost);
+/// The pairing of matchModes (linalg/assignment.h).
+using linalg::minimumCostAssignment;
 
 }  // namespace flapbody::periodic

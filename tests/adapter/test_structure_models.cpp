@@ -65,6 +65,33 @@ TEST(structure_models, KapitzaAveragedStiffnessIsTheClosedForm) {
   EXPECT_FALSE(a.has_symmetric) << "a model wholly in the plane has nothing to mirror";
 }
 
+// Upright and stabilized, the averaged pendulum is a neutral oscillator: +-i sqrt(-A(th-dot, th))
+// beside the slider's Jordan block at 0 (its position is cyclic, nothing depends on its
+// velocity). The pair's errors must stay finite and small next to that block, and with a real
+// part of rounding size inside its error bar the verdict is marginal, never stable or unstable.
+TEST(structure_models, KapitzaUprightOscillatorIsMarginalWithFiniteErrors) {
+  const FlapModel model = load("urdf/examples/kapitza_slider_pendulum.urdf");
+  fa::AveragingSettings s;
+  s.at = {"swing=3.141592653589793"};
+  const fa::AveragedStability a = fa::calcAveragedStability(model, s);
+  const int th = model.findStateIndex("swing"), th_dot = model.findStateIndex("swing_dot");
+  const double stiffness = a.stability.jacobian.value(th_dot, th);
+  ASSERT_LT(stiffness, 0);
+  const double omega_vib = std::sqrt(-stiffness);
+  int pairs = 0;
+  for (const fa::StabilityMode& m : a.stability.modes) {
+    if (m.neutral) continue;
+    ++pairs;
+    EXPECT_NEAR(std::abs(m.eigenvalue.imag()), omega_vib, m.error + kRoundingRelTol * omega_vib);
+    EXPECT_TRUE(std::isfinite(m.error));
+    EXPECT_LT(m.error, 1e-6 * omega_vib) << "a simple eigenvalue's bound next to a Jordan block";
+    EXPECT_EQ(fa::getGrowth(m), fa::ModeGrowth::Marginal);
+  }
+  EXPECT_EQ(pairs, 2);
+  EXPECT_EQ(a.stability.verdict, fa::StabilityVerdict::Marginal);
+  EXPECT_FALSE(a.stability.verdict_resolved);
+}
+
 /// The free flyer with names changed and the wings (and their joints) in the other order.
 std::string renamedFreeFlyer() {
   std::string text = readText(kSourceDir + "/urdf/examples/hawkmoth_free.urdf");

@@ -287,4 +287,51 @@ TEST(averaging_cli, JsonSeriesTrimHasTheTrimKeys) {
   EXPECT_LT(std::abs(j.value("U_trim_relative_to_eq19", 1.0)), 0.02);
 }
 
+// The series drift is exactly quadratic in the flap rate, so at zero velocities the mean lift
+// grows as U^2: the mean heave acceleration at U is g ((U / U_0)^2 - 1) with U_0 the amplitude
+// that balances the weight at zero velocities. The trim's U solves the same balance with the
+// trimmed mean velocities (small), so U_0 = U_trim to well within this tolerance.
+constexpr double kQuadraticLiftRelTol = 0.03;
+
+TEST(averaging_cli, GivenUIsEvaluatedNotTrimmedAndSaysHowFarFromEquilibrium) {
+  const RunResult t = runFlapbody("trim " + quoteShell(kHawkmoth) + " --method series --json", "t");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const double U_trim = nlohmann::json::parse(t.out)["U_trim"].get<double>();
+  const double U = 0.0025;
+  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) +
+                                  " --method series --json --U 0.0025");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.value("trimmed", true));
+  for (const char* key : {"U_trim", "converged", "iterations", "residual_history"})
+    EXPECT_FALSE(j.contains(key)) << key << " must not describe a point that was not solved";
+  ASSERT_TRUE(j.contains("evaluated_at"));
+  const nlohmann::json& e = j["evaluated_at"];
+  EXPECT_DOUBLE_EQ(e["U"].get<double>(), U);
+  EXPECT_FALSE(e["equilibrium"].get<bool>());
+  EXPECT_GT(e["residual_norm_scaled"].get<double>(), 1e-3);
+  int w = -1;
+  for (size_t i = 0; i < j["state"].size(); ++i)
+    if (j["state"][i] == "heave_dot") w = static_cast<int>(i);
+  ASSERT_GE(w, 0);
+  const double g = 9.81;
+  const double expected = g * ((U / U_trim) * (U / U_trim) - 1.0);
+  EXPECT_NEAR(e["residual"][w].get<double>(), expected, kQuadraticLiftRelTol * expected);
+
+  const RunResult text = runFlapbody("stability " + quoteShell(kHawkmoth) +
+                                     " --method series --U 0.0025", "text");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("NOT an averaged equilibrium"), std::string::npos) << text.out;
+}
+
+TEST(averaging_cli, NegativeOrZeroUIsWarnedAbout) {
+  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) +
+                                  " --method series --U -0.002 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("half a period later"), std::string::npos) << r.err;
+  const RunResult z =
+      runFlapbody("stability " + quoteShell(kHawkmoth) + " --method series --U 0 --json", "z");
+  EXPECT_NE(z.err.find("warning: --U 0"), std::string::npos) << z.err;
+}
+
 }  // namespace

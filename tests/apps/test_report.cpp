@@ -191,10 +191,22 @@ void checkNumbersEqualThoseOfTheCommands(const QuickReport& q) {
     ASSERT_EQ(st.status, 0) << st.err;
     const json sj = json::parse(st.out);
     const json& rs = q.report["stability"]["first_order"][name];
-    for (const char* k : {"U_trim", "A", "A_error", "eigenvalues", "eigenvalue_errors",
-                          "A_symmetric", "A_symmetric_error", "eigenvalues_symmetric",
+    for (const char* k : {"A", "A_error", "eigenvalues", "eigenvalue_errors", "A_symmetric",
+                          "A_symmetric_error", "eigenvalues_symmetric",
                           "eigenvalues_antisymmetric", "epsilon", "operating_point"})
       expectSameNumbers(rs[k], sj[k], "stability." + name + "." + k);
+    if (name == "series_smoothed") {
+      // Evaluated at the exact trim's U, not trimmed: never under a trim key, and the report
+      // keeps it under evaluated_at with its residual.
+      EXPECT_FALSE(rs.contains("U_trim"));
+      EXPECT_FALSE(q.report["trim"]["first_order"].contains(name));
+      const json& e = q.report["evaluated_at"]["first_order"][name]["evaluated_at"];
+      expectSameNumber(e["U"], sj["evaluated_at"]["U"], "evaluated_at.U");
+      expectSameNumbers(e["residual"], sj["evaluated_at"]["residual"], "evaluated_at.residual");
+      EXPECT_EQ(e["equilibrium"], sj["evaluated_at"]["equilibrium"]);
+    } else {
+      expectSameNumbers(rs["U_trim"], sj["U_trim"], "stability." + name + ".U_trim");
+    }
     EXPECT_EQ(rs["verdict"], sj["verdict"]) << name;
     EXPECT_EQ(rs["method"], sj["method"]) << name;
 

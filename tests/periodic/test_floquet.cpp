@@ -158,7 +158,7 @@ TEST(Floquet, NeutralDirectionsAreReportedAndExcludedFromTheVerdict) {
   EXPECT_NEAR(f.leading_modulus, 0.8, 1e-14);
   EXPECT_NEAR(f.margin, 0.2, 1e-14);
 
-  // The same with an unstable mode; and a leading multiplier within its error of 1: undecided.
+  // The same with an unstable mode; and a leading multiplier within its error of 1: marginal.
   Eigen::MatrixXd phi_u = phi;
   phi_u(4, 4) = -1.3;
   EXPECT_EQ(analyzeFloquet(phi_u, o).verdict, FloquetVerdict::Unstable);
@@ -168,8 +168,8 @@ TEST(Floquet, NeutralDirectionsAreReportedAndExcludedFromTheVerdict) {
   om.phi_error = Eigen::MatrixXd::Constant(5, 5, 1e-4);
   om.detection_tolerance = 1e-9;
   const FloquetAnalysis fm = analyzeFloquet(phi_m, om);
-  EXPECT_EQ(fm.verdict, FloquetVerdict::Undecided);
-  EXPECT_STREQ(toString(fm.verdict), "undecided");
+  EXPECT_EQ(fm.verdict, FloquetVerdict::Marginal);
+  EXPECT_STREQ(toString(fm.verdict), "marginal");
 }
 
 TEST(Floquet, JordanPairNeutralKeepsSmallDirectionResidual) {
