@@ -61,7 +61,7 @@
     <!-- source wing.area_m2: S = R c_bar with the mean chord c_bar = 4.01 mm as used by Sun and Xiong 2005 (not re-checked); fore- and hindwing of a side as one wing -->
     <!-- source wing.length_m: R = 13.2 mm, as used by Sun and Xiong 2005 (BB01 of Dudley and Ellington 1990) (not re-checked) -->
     <!-- source wing.mass_kg: assumption: one wing about 0.6 % of the bee's mass (not in the source); enters I_F and the flap dynamics, not the eq.-19 weight-support amplitude -->
-    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (MODEL.md default) -->
+    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (docs/theory/MODEL.md §4.3 default) -->
     <!-- source wing.r1_hat: assumption: not taken from the source; chosen with r2_hat so that the Beta planform is valid and typical (lambda = 1.47, gamma = 1.53) -->
     <!-- source wing.r2_hat: r2 = 0.55 R, as used by Sun and Xiong 2005 (not re-checked) -->
     <inertial>
@@ -94,13 +94,13 @@
     </inertial>
   </link>
 
-  <!-- source environment: MODEL.md defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
+  <!-- source environment: docs/theory/MODEL.md §2.1 defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
   <flapbody:environment gravity="9.8100000000000005" air_density="1.2250000000000001"/>
-  <!-- source stroke.alpha_m_deg: assumption: MODEL.md default (the trimmed mid-stroke angle of attack of the source is not used here) -->
+  <!-- source stroke.alpha_m_deg: assumption: docs/theory/MODEL.md §7.1 default (the trimmed mid-stroke angle of attack of the source is not used here) -->
   <!-- source stroke.amplitude_deg: half of the stroke amplitude Phi = 116 deg (peak to peak) as used by Sun and Xiong 2005 (not re-checked) -->
   <!-- source stroke.frequency_hz: f = 155 Hz as used by Sun and Xiong 2005 (not re-checked), consistent with the wingbeat period 6.4 ms stated in their summary (verified; 1/6.4 ms = 156 Hz) -->
   <flapbody:stroke frequency="155" alpha_m_deg="30" actuated="flap_left flap_right"/>
-  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (MODEL.md, Taha et al.) -->
+  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (docs/theory/MODEL.md §5.4, Taha et al.) -->
   <flapbody:wing name="left" link="wing_left" flap_joint="flap_left" pitch_joint="wing_pitch_left" length="0.0132" area="5.2932000000000001e-05" r1_hat="0.48999999999999999" r2_hat="0.55000000000000004" pitch_axis="0.25"/>
   <flapbody:wing name="right" link="wing_right" flap_joint="flap_right" pitch_joint="wing_pitch_right" length="0.0132" area="5.2932000000000001e-05" r1_hat="0.48999999999999999" r2_hat="0.55000000000000004" pitch_axis="0.25"/>
 </robot>

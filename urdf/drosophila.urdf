@@ -61,7 +61,7 @@
     <!-- source wing.area_m2: wing area 2.00 +- 0.13 mm^2, Barton et al. 2005, Table 3 (wt), read as the area of ONE wing (mean chord S/R = 0.83 mm, aspect ratio R^2/S = 2.9, as for a Drosophila wing) -->
     <!-- source wing.length_m: R = 2.41 +- 0.16 mm, Barton et al. 2005, Table 3 (wt) -->
     <!-- source wing.mass_kg: assumption: one wing = 0.5 % of the fly's mass, the order of magnitude of dipteran wings (not measured in the source); the wing mass enters I_F and the flap dynamics, not the eq.-19 weight-support amplitude -->
-    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (MODEL.md default) -->
+    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (docs/theory/MODEL.md §4.3 default) -->
     <!-- source wing.r1_hat: assumption: not in the source; a typical insect value chosen with r2_hat so that the Beta planform is a rounded wing with lambda = gamma = 1.47 (a symmetric, elliptic-like chord) -->
     <!-- source wing.r2_hat: assumption: not in the source; typical of insect wings (the hawkmoth's is 0.525); r2_hat sets I_21 and hence the eq.-19 amplitude (amplitude ~ 1/r2_hat) -->
     <inertial>
@@ -94,13 +94,13 @@
     </inertial>
   </link>
 
-  <!-- source environment: MODEL.md defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
+  <!-- source environment: docs/theory/MODEL.md §2.1 defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
   <flapbody:environment gravity="9.8100000000000005" air_density="1.2250000000000001"/>
   <!-- source stroke.alpha_m_deg: mid-stroke angle of attack of about 37 deg needed for weight support in the CFD hover of Sun and Tang 2002, Lift and power requirements of hovering flight in Drosophila virilis, J. Exp. Biol. 205, 2413-2427 (summary); taken over for D. melanogaster (assumption: a close relative of similar size) -->
   <!-- source stroke.amplitude_deg: half of the stroke amplitude 176 +- 7 deg (peak to peak), Barton et al. 2005, Table 3 (wt), measured at 1.36 body weights; scaled to weight support at equal frequency (force ~ amplitude^2) it is 88/sqrt(1.36) = 75.5 deg -->
   <!-- source stroke.frequency_hz: stroke frequency 221 +- 12 Hz, Barton et al. 2005, Table 3 (wt), at maximum locomotor capacity -->
   <flapbody:stroke frequency="221" alpha_m_deg="37" actuated="flap_left flap_right"/>
-  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (MODEL.md, Taha et al.); quasi-steady, no viscous or unsteady corrections, which matter at the fruit fly's Reynolds number (about 100) -->
+  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (docs/theory/MODEL.md §5.4, Taha et al.); quasi-steady, no viscous or unsteady corrections, which matter at the fruit fly's Reynolds number (about 100) -->
   <flapbody:wing name="left" link="wing_left" flap_joint="flap_left" pitch_joint="wing_pitch_left" length="0.0024099999999999998" area="1.9999999999999999e-06" r1_hat="0.5" r2_hat="0.56000000000000005" pitch_axis="0.25"/>
   <flapbody:wing name="right" link="wing_right" flap_joint="flap_right" pitch_joint="wing_pitch_right" length="0.0024099999999999998" area="1.9999999999999999e-06" r1_hat="0.5" r2_hat="0.56000000000000005" pitch_axis="0.25"/>
 </robot>
