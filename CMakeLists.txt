@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(flapbody VERSION 0.1.0 LANGUAGES CXX)
 
-# SIMBODY_ON_DEBIAN.md item 2: Simbody 3.7 headers do not compile as C++20 with GCC 12.
+# docs/theory/SIMBODY_ON_DEBIAN.md item 2: Simbody 3.7 headers do not compile as C++20 with GCC 12.
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -22,7 +22,7 @@ option(FLAPBODY_SANITIZE
        "ASan + UBSan build of the plugin, averaging and periodic tests only (no bench, apps tests)"
        OFF)
 
-# SIMBODY_ON_DEBIAN.md item 1: Debian's libSimTK*.so were built without NDEBUG and a
+# docs/theory/SIMBODY_ON_DEBIAN.md item 1: Debian's libSimTK*.so were built without NDEBUG and a
 # Simbody State changes layout with NDEBUG. Strip -DNDEBUG from every optimized
 # configuration; keep Eigen's asserts out of optimized builds with EIGEN_NO_DEBUG.
 foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)

@@ -1,11 +1,11 @@
 // flapbody convergence MODEL --omega-factors 1,3,10,30,100 [--compare both|series|exact]
-// [--steps N] [--threads K] [--accuracy A] [--json]: the frequency study of ANALYSIS.md. For each
-// factor k the stroke frequency is multiplied by k, the averaged trim and the periodic orbit are
-// re-solved (U re-trimmed: the flap excursion falls like 1/omega), and each averaging method's
-// eigenvalues are set beside the Floquet exponents of the orbit: how far the re-trimmed U and
-// the matched exponents are from the Floquet result, at the orbit's t = 0 state (the
-// stroboscopic/VOC point) and at the averaged trim. Orders 1-3 (series), 1 (exact):
-// apps/floquet_comparison.h.
+// [--steps N] [--threads K] [--accuracy A] [--json]: the frequency study of
+// docs/theory/AVERAGING.md §9.5. For each factor k the stroke frequency is multiplied by k, the
+// averaged trim and the periodic orbit are re-solved (U re-trimmed: the flap excursion falls like
+// 1/omega), and each averaging method's eigenvalues are set beside the Floquet exponents of the
+// orbit: how far the re-trimmed U and the matched exponents are from the Floquet result, at the
+// orbit's t = 0 state (the stroboscopic/VOC point) and at the averaged trim. Orders 1-3
+// (series), 1 (exact): apps/floquet_comparison.h.
 #include <cmath>
 #include <iomanip>
 #include <iostream>

@@ -1,6 +1,6 @@
 #pragma once
-// Floquet multipliers of the periodic orbit beside the averaged Jacobians (ANALYSIS.md "Compare
-// with averaging in multiplier space"). Lives in apps/ because periodic/ must
+// Floquet multipliers of the periodic orbit beside the averaged Jacobians (docs/theory/AVERAGING.md
+// §9.5: compared in multiplier space). Lives in apps/ because periodic/ must
 // not depend on averaging/: this file is the one place where the two meet.
 //
 // Operating point. The averaged state and x coincide at the zeros of s(t), the zero-mean

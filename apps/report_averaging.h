@@ -1,7 +1,6 @@
 #pragma once
 // Report section "averaging at the operating point": the first-order averaged trim and
-// stability of the model by every method flapbody has (ANALYSIS.md "First-order averaging after
-// VOC", "Series method at hover"):
+// stability of the model by every method flapbody has (docs/theory/AVERAGING.md §5.1-§5.3):
 //   exact            the pullback quadrature (the model as simulated; `flapbody stability`)
 //   series_one_sided the paper's eq. 18 on the branch fields
 //   series_smoothed  eq. 18 on the paper's atan smoothing at its default n, evaluated at the

@@ -6,7 +6,7 @@
 // wingbeats: flap angle phi and wing pitch eta of the first wing, body pitch theta, heave z and
 // the vertical aerodynamic force of all wings (lift) against the weight.
 //
-// Perturbed hover, averaged against full (ANALYSIS.md "What the averaged state means"): the
+// Perturbed hover, averaged against full (docs/theory/AVERAGING.md §4.3): the
 // averaged state x_bar(0) = x* + dx (x* the exact first-order trim, dx the perturbation, e.g.
 // heave_dot=0.05 body_pitch=0.01) integrated on Lambda_1 (RK4, `substeps` steps per period),
 // and the full simulation started on the symmetric flap with the non-flap coordinates of

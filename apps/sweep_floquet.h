@@ -1,9 +1,9 @@
 #pragma once
 // `flapbody sweep --floquet`: the hover periodic orbit and its Floquet multipliers and exponents
 // at one sweep point (periodic/adapter/hover_orbit.h, hover_floquet.h), as the journal's
-// "floquet" object. The averaged trim's U is the orbit's initial guess (ANALYSIS.md); the
-// orbit is solved on the full model as simulated (fixed-step RK4 with located reversals, the
-// period map's default 200 steps per period) and the monodromy Phi by differences with the
+// "floquet" object. The averaged trim's U is the orbit's initial guess (docs/theory/AVERAGING.md
+// §9.2); the orbit is solved on the full model as simulated (fixed-step RK4 with located reversals,
+// the period map's default 200 steps per period) and the monodromy Phi by differences with the
 // default step study (100, 200, 400 steps per period), whose integration error is part of
 // every multiplier's error. One thread per point: the sweep's jobs are the parallelism.
 //

@@ -42,8 +42,8 @@ void BM_RealizeAcceleration_WithAero(benchmark::State& st) { realizeAcceleration
 void BM_RealizeAcceleration_WithoutAero(benchmark::State& st) { realizeAcceleration(st, false); }
 
 // A stroke flip is a Time-stage change (discrete sign variable + prescribe()), not the
-// Instance-stage change of lockAt() (SIMBODY_ON_DEBIAN item 8): compare with a realize
-// after a plain q change above.
+// Instance-stage change of lockAt() (docs/theory/SIMBODY_ON_DEBIAN.md item 8): compare with a
+// realize after a plain q change above.
 void BM_StrokeFlipAndRealize(benchmark::State& st) {
   const flapbody::FlapModel model = buildHawkmoth(true);
   SimTK::State s = model.getDefaultState();

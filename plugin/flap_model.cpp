@@ -290,7 +290,8 @@ FlapModel FlapModel::build(const ModelDescription& d, const BuildOptions& option
   }
 
   // Stroke-reversal events. Time scale near T/10 so that event localization
-  // (accuracy x time scale x window) is far below the flip's effect (SIMBODY_ON_DEBIAN 13).
+  // (accuracy x time scale x window) is far below the flip's effect
+  // (docs/theory/SIMBODY_ON_DEBIAN.md item 13).
   if (desc.stroke) m.system.setDefaultTimeScale(0.1 / desc.stroke->frequency);
   for (const auto& info : m.wings) {
     if (!info.pitch_motion) continue;

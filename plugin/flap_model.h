@@ -6,7 +6,7 @@
 //   SimTK::State s = model.getDefaultState();          // copy, realized to Instance
 //   int i = model.findStateIndex("flap_left_dot");     // x = [free q; free u], by name
 //
-// Joint mapping (URDF child frame = joint frame at q = 0; SIMBODY_ON_DEBIAN item 6):
+// Joint mapping (URDF child frame = joint frame at q = 0; docs/theory/SIMBODY_ON_DEBIAN.md item 6):
 //   fixed -> Weld; revolute, continuous -> Pin about the axis; prismatic -> Slider along it;
 //   planar -> Planar (rotation about the normal, translations along e1, e2: see
 //   docs/MODEL_FILE.md); floating -> Bushing (body-fixed X-Y-Z Euler angles, then

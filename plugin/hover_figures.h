@@ -9,7 +9,7 @@
 //
 // I_F is taken from the built model itself: the diagonal of the mass matrix at the flap
 // mobility (the inertia of everything outboard of the flap joint about its axis) at phi = 0
-// and eta = alpha_m, summed over the wings. The lumped plate figures of MODEL.md
+// and eta = alpha_m, summed over the wings. The lumped plate figures of docs/theory/MODEL.md §4.4
 // (I_x = m' I_21, I_y = m' (x0^3 + (1-x0)^3)/3 I_03, I_F = I_x sin^2 + I_z cos^2) are
 // reported beside it; for a generated model the two agree to rounding.
 #include <string>

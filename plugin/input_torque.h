@@ -4,9 +4,9 @@
 // U per joint (per wing; the paper's U is the total over both wings).
 //
 // Everything that can change between evaluations lives in a discrete state variable
-// (SIMBODY_ON_DEBIAN item 9): the input settings, and an override that replaces tau(t) by a
-// constant. The override is how the averaging adapter extracts the control-affine split of
-// eq. 6: Z(x) = f(x, tau = 0), Y(x) = f(x, tau = 1) - f(x, tau = 0).
+// (docs/theory/SIMBODY_ON_DEBIAN.md item 9): the input settings, and an override that replaces
+// tau(t) by a constant. The override is how the averaging adapter extracts the control-affine split
+// of eq. 6: Z(x) = f(x, tau = 0), Y(x) = f(x, tau = 1) - f(x, tau = 0).
 // Changing either invalidates Stage::Dynamics only, so trim iterations stay cheap.
 #include <Simbody.h>
 

@@ -52,7 +52,8 @@ const JointDescription* ModelDescription::findJointByChild(const std::string& li
 
 std::string checkInertiaPhysical(const std::array<double, 6>& I) {
   // Tolerance relative to the tensor's own scale: insect inertias are 1e-7 kg m^2 and
-  // below, so Simbody's absolute slop (~1.5e-8) would accept anything (SIMBODY_ON_DEBIAN 14).
+  // below, so Simbody's absolute slop (~1.5e-8) would accept anything
+  // (docs/theory/SIMBODY_ON_DEBIAN.md item 14).
   constexpr double kRelTol = 1e-9;
   for (double v : I)
     if (!std::isfinite(v)) return "inertia has a non-finite entry";
@@ -533,7 +534,8 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     const double norm = std::sqrt(ax * ax + ay * ay + az * az);
     const bool needs_axis = jd.type != JointType::Fixed && jd.type != JointType::Floating;
     if (needs_axis) {
-      // urdfdom does not normalize the axis and accepts zero (SIMBODY_ON_DEBIAN item 5).
+      // urdfdom does not normalize the axis and accepts zero
+      // (docs/theory/SIMBODY_ON_DEBIAN.md item 5).
       if (!(norm > 1e-12) || !std::isfinite(norm))
         throw ModelError(file, "joint " + quote(n) + " <axis>",
                          "axis (" + formatNumber(ax) + " " + formatNumber(ay) + " " +

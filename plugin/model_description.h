@@ -8,7 +8,7 @@
 //                 tensor positive semi-definite and satisfying the triangle inequality,
 //                 judged relative to its own scale so insect-sized inertias are handled and a
 //                 thin plate, which sits exactly on the triangle boundary, is accepted)
-//   d.wings, d.stroke, d.environment -> the extension (MODEL.md, "Model file")
+//   d.wings, d.stroke, d.environment -> the extension (docs/MODEL_FILE.md)
 //
 // The URDF itself is parsed by urdfdom; the extension, the file order of elements and
 // the line numbers in messages come from tinyxml2 (urdfdom ignores namespaced elements).
@@ -113,8 +113,8 @@ ModelDescription readModelFile(const std::string& path);
 /// Same, from a string (file is used in messages only).
 ModelDescription parseModelString(const std::string& xml, const std::string& file);
 
-/// Scale-relative inertia check (MODEL.md): eigenvalues of the symmetric tensor must be
-/// >= -tol * trace and satisfy the triangle inequality to tol * trace; returns an empty
+/// Scale-relative inertia check (docs/theory/MODEL.md §4.5): eigenvalues of the symmetric tensor
+/// must be >= -tol * trace and satisfy the triangle inequality to tol * trace; returns an empty
 /// string when physical, else the reason with the eigenvalues.
 std::string checkInertiaPhysical(const std::array<double, 6>& inertia_xx_yy_zz_xy_xz_yz);
 

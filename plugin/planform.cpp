@@ -1,5 +1,5 @@
 // Beta-chord wing planform, its chord moments, the span quadrature and the exact thin-plate
-// mass properties (MODEL.md "Wing planform and mass"; docs/MORPHOLOGY.md).
+// mass properties (docs/theory/MODEL.md §4; docs/MORPHOLOGY.md).
 #include "plugin/planform.h"
 
 #include <algorithm>

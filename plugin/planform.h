@@ -1,6 +1,6 @@
 #pragma once
 // Wing planform of Ellington's method of moments (Hassan & Taha, Part II, Appendix A;
-// MODEL.md "Wing planform and mass").
+// docs/theory/MODEL.md §4).
 //
 // One wing of length R and area S has the Beta-shaped chord
 //   c(r) = (c_bar / beta) r_hat^(lambda-1) (1 - r_hat)^(gamma-1),  r_hat = r / R,
@@ -72,7 +72,7 @@ SpanQuadrature makeSpanQuadrature(const BetaPlanform& planform, int nodes);
 double calcTanhSinhStep(int nodes, double endpoint_exponent);
 
 /// Lift slope of the extended lifting line: C_La = pi AR / (1 + sqrt((pi AR / a0)^2 + 1)),
-/// a0 = 2 pi (MODEL.md item 5). Hawkmoth AR = 2.842 gives 3.2614 /rad.
+/// a0 = 2 pi (docs/theory/MODEL.md §5.4). Hawkmoth AR = 2.842 gives 3.2614 /rad.
 double calcLiftingLineLiftSlope(double aspect_ratio);
 
 /// Thin flat plate of uniform areal density over the planform, in the wing frame W

@@ -1,6 +1,6 @@
 #pragma once
-// Quasi-steady blade-element aerodynamics in normal-force form (MODEL.md, "Quasi-steady
-// aerodynamics"), as a Simbody Force::Custom.
+// Quasi-steady blade-element aerodynamics in normal-force form (docs/theory/MODEL.md §5),
+// as a Simbody Force::Custom.
 //
 // For each wing and each span strip r_i (fixed tanh-sinh nodes, SpanQuadrature):
 //   v    = velocity relative to the air of the chord point at fraction a (0.75) behind the LE
@@ -22,7 +22,8 @@
 //   Branch:   sigma (v_p . e_s) per wing, sigma = +1/-1, e_s = unit(flap axis x y_W) the
 //             strip's unit flapping direction (normal to the span, in the stroke plane, along
 //             the motion of phi-dot > 0). The loads are then exactly quadratic in the velocities
-//             (used to build the branch fields of the averaging; ANALYSIS.md). sigma = 0 keeps
+//             (used to build the branch fields of the averaging; docs/theory/MODEL.md §5.6). sigma
+// = 0 keeps
 //             |v_p| for that wing. Branch equals Physical wherever every strip of the wing has
 //             sign(v_p . e_s) = sigma.
 #include <Simbody.h>

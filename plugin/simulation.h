@@ -4,7 +4,7 @@
 // researcher looks at first (flapping amplitude and mean, cycle-mean vertical
 // aerodynamic force against the weight, net climb per cycle, stroke reversals).
 //
-// Initial conditions (MODEL.md, "Input torque and stroke reversal"): with
+// Initial conditions (docs/theory/MODEL.md §9.2): with
 // tau = U cos(omega t) and no flap stiffness, a wing started at rest at phi = 0 flaps about
 // +Phi forever. `Harmonic` starts every actuated joint on the forced response of its inertia,
 //   phi(0) = -b_phi sum_k a_k / (k omega)^2,  phi-dot(0) = -b_phi sum_k b_k / (k omega),
@@ -35,7 +35,8 @@ struct SimulationOptions {
   double accuracy = 1e-6;           ///< integrator accuracy (relative, Simbody's norm)
   int samples_per_cycle = 200;      ///< output and cycle-average resolution
   double max_step_fraction = 0.05;  ///< maximum step as a fraction of T (one step cannot
-                                    ///< jump over two reversals: SIMBODY_ON_DEBIAN item 11)
+                                    ///< jump over two reversals: docs/theory/SIMBODY_ON_DEBIAN.md
+                                    ///< item 11)
   bool record_samples = true;       ///< false: keep only what the summary needs
   /// Called about once per simulated cycle with (t, t_end) for progress reports.
   std::function<void(double, double)> progress;

@@ -1,8 +1,8 @@
 #pragma once
 // The switched vector field of a FlapModel on one Simbody State, the piece the averaging
 // adapter (averaging/adapter/simbody_system.h, x' = F(x, tau, sigma)) and the periodic adapter
-// (periodic/adapter/flap_vector_field.h, x' = f(t, x, sigma)) share (MODEL.md "Input torque and
-// stroke reversal"; the paper's eq. 1 in the form of its eq. 6, x' = Z(x) + Y(x) tau(t), with
+// (periodic/adapter/flap_vector_field.h, x' = f(t, x, sigma)) share (docs/theory/MODEL.md §8.2;
+// the paper's eq. 1 in the form of its eq. 6, x' = Z(x) + Y(x) tau(t), with
 // the wing pitch locked on the stroke branch):
 //
 //   x = [free q; free u] in FlapModel::getStateNames() order (size nq + nu),

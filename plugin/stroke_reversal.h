@@ -2,13 +2,14 @@
 // Wing pitch locked to the stroke-reversal schedule of the paper (above its eq. 1):
 //   eta = alpha_m while phi-dot > 0 (downstroke), eta = pi - alpha_m while phi-dot < 0,
 // switched exactly at the event-located zero crossings of phi-dot; generalized speeds are
-// continuous through a flip (the wing's centre of mass jumps with no impulse: MODEL.md).
+// continuous through a flip (the wing's centre of mass jumps with no impulse: docs/theory/MODEL.md
+// §7.3).
 //
 // The lock is a Motion::Custom prescribing the pitch q from a discrete "stroke sign"
 // variable that invalidates Stage::Time only. A flip therefore costs a Time-stage
 // realization plus System::prescribe(), not the Instance-stage change of lockAt()
-// (about 4x a plain realize: SIMBODY_ON_DEBIAN item 8). Code that writes a state itself must
-// call setStrokeSign() (or System::prescribe()) so that q of the pitch joint follows.
+// (about 4x a plain realize: docs/theory/SIMBODY_ON_DEBIAN.md item 8). Code that writes a state
+// itself must call setStrokeSign() (or System::prescribe()) so that q of the pitch joint follows.
 #include <Simbody.h>
 
 #include <string>

@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Full precision, as MODEL.md requires; -0 is written as 0.
+// Full precision, as docs/theory/MODEL.md §4.4 requires; -0 is written as 0.
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v + 0.0);

@@ -8,7 +8,7 @@
 
 namespace flapbody {
 
-/// Figures derived from a morphology (MODEL.md "Wing planform and mass"), written as XML
+/// Figures derived from a morphology (docs/theory/MODEL.md §4), written as XML
 /// comments into the URDF and reported in docs/MORPHOLOGY.md. "both" = both wings.
 struct MorphologyFigures {
   double lambda, gamma, beta;   ///< Beta-chord parameters [-]

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Configures and builds flapbody (Release, with -DNDEBUG stripped: SIMBODY_ON_DEBIAN item 1).
+# Configures and builds flapbody (Release, with -DNDEBUG stripped: docs/theory/SIMBODY_ON_DEBIAN.md
+# item 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build}"

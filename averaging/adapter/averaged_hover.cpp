@@ -225,8 +225,9 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     out.state = out.trim.state;
     // Switching velocities that the trim leaves at rounding level (about 1e-14 rad/s, of
     // either sign) are put exactly on their surface: hover sits on phi-dot = 0, where a
-    // quantity is the mean of its one-sided limits (ANALYSIS.md). Left at +-1e-14, the exact
-    // Lambda_1, which jumps across phi-dot = 0, would make A depend on the sign of rounding.
+    // quantity is the mean of its one-sided limits (docs/theory/AVERAGING.md §2.2). Left at
+    // +-1e-14, the exact Lambda_1, which jumps across phi-dot = 0, would make A depend on the sign
+    // of rounding.
     constexpr double kOnSurface = 1e-9;  // relative to the rate scale; the trim's tolerance
     for (int k : sys.switch_u) {
       const int i = sys.nq + k;
@@ -285,11 +286,12 @@ AveragedStability calcAveragedStability(const FlapModel& model, const AveragingS
   so.coordinate_names = sys.names;
   so.label_scale = sys.scale;
   if (out.trim.options.method == AveragingMethod::Exact) {
-    // The exact Lambda_1 is smooth on each side of phi-dot_k = 0 but not across (ANALYSIS.md):
-    // where the trim sits on the surface (the switching velocities are put exactly at 0 above),
-    // the flap-rate columns of A are the mean of the one-sided derivatives, by the all-powers
-    // tableau (numerical_derivative.h). The even tableau converged there only like O(h) and ran
-    // all 10 rows (estimates 1e-2); the all-powers one stops after 7-8 rows at 1e-8 relative.
+    // The exact Lambda_1 is smooth on each side of phi-dot_k = 0 but not across
+    // (docs/theory/AVERAGING.md §5.3): where the trim sits on the surface (the switching velocities
+    // are put exactly at 0 above), the flap-rate columns of A are the mean of the one-sided
+    // derivatives, by the all-powers tableau (numerical_derivative.h). The even tableau converged
+    // there only like O(h) and ran all 10 rows (estimates 1e-2); the all-powers one stops after 7-8
+    // rows at 1e-8 relative.
     for (int k : sys.switch_u) so.derivative.surface_coordinates.push_back(sys.nq + k);
     // A column along which Lambda_1 is bitwise constant at the first 4 points (two step sizes)
     // is exactly zero: the heave position, on which nothing depends (detected, not declared).

@@ -1,6 +1,6 @@
 #pragma once
 // First-order averaged trim and stability of a built FlapModel (paper Section IV.A,
-// ANALYSIS.md "Trim" and "Stability of the averaged system"): the glue between the
+// docs/theory/AVERAGING.md §7 and §8): the glue between the
 // Simbody adapter (simbody_system.h) and the Eigen-only algorithms (first_order_averaging.h,
 // trim.h, stability.h, symmetric_coordinates.h). The commands `flapbody trim` and
 // `flapbody stability` are thin wrappers around these two calls.

@@ -1,6 +1,6 @@
 #pragma once
 // Second- and third-order averaged trim and stability of a built FlapModel (paper Section IV.B,
-// eqs. 21-24; ANALYSIS.md "Second- and third-order averaging"): the glue between the Simbody
+// eqs. 21-24; docs/theory/AVERAGING.md §6, §7.4): the glue between the Simbody
 // adapter and averaging/core/higher_order_series.h, as averaged_hover.h is for first order.
 // `flapbody stability MODEL --order 2|3` is a thin wrapper around calcHigherOrderStability.
 //
@@ -10,14 +10,15 @@
 //     h.analysis.jacobian[k] (D Lambda_(k+1)), h.stability (A_2nd = D(Lambda_1 + Lambda_2)),
 //     h.symmetric (the paper's 6 coordinates), h.analysis.magnus_condition
 //
-// Operating points (ANALYSIS.md): `paper` = all positions 0 (and --at), the paper's choice: the
-// averaged state at t = 0 of the orbit whose flap angle is zero at t = 0 (mean +epsilon);
-// `symmetric` = the flap positions at phi_bar = -epsilon_k (epsilon_k = U |b_phi_k| / omega^2,
-// the flap excursion at that point and the paper point's trim U: a fixed point, iterated), the
-// symmetric hover. It is not an equilibrium of the truncated averaged field (with the flaps
-// frozen at -60 deg the first-order average has a pitching moment no U or velocity balances:
-// the first-order trim there stalls at U / 12): U is solved from the balance row only, with the
-// paper point's velocities, and the residual of the other rows is reported.
+// Operating points (docs/theory/AVERAGING.md §6.6): `paper` = all positions 0 (and --at), the
+// paper's choice: the averaged state at t = 0 of the orbit whose flap angle is zero at t = 0
+// (mean +epsilon); `symmetric` = the flap positions at phi_bar = -epsilon_k
+// (epsilon_k = U |b_phi_k| / omega^2, the flap excursion at that point and the paper point's
+// trim U: a fixed point, iterated), the symmetric hover. It is not an equilibrium of the
+// truncated averaged field (with the flaps frozen at -60 deg the first-order average has a
+// pitching moment no U or velocity balances: the first-order trim there stalls at U / 12): U is
+// solved from the balance row only, with the paper point's velocities, and the residual of the
+// other rows is reported.
 // Trim at order k >= 2 (the paper's second-order balance): the state stays at the first-order
 // averaged equilibrium and U is solved from the balance row of Lambda_1 + .. + Lambda_k (the
 // velocity row in which U acts most: the heave acceleration, lift against weight, for a hover);

@@ -1,6 +1,6 @@
 #pragma once
 // The Simbody adapter: a built FlapModel as the switched control-affine mechanical system of
-// averaging/core/switched_mechanical_system.h (ANALYSIS.md, "The control-affine system",
+// averaging/core/switched_mechanical_system.h (docs/theory/AVERAGING.md §2,
 // paper eq. 6):
 //   x = [free q; free u] in FlapModel::getStateNames() order (locked, --fix'ed and prescribed
 //       coordinates, the wing pitch of schedule="reversal" among them, are not states),

@@ -1,6 +1,6 @@
 #pragma once
 // Vector fields with hand-derived Jacobians, for testing the numerical derivatives and Lie
-// brackets against known answers (ANALYSIS.md: "test everything"), and linear fields for the
+// brackets against known answers (docs/theory/AVERAGING.md §3.2), and linear fields for the
 // Magnus-expansion check of the averaging series (x' = A(t) x). Every field here carries its
 // exact Jacobian (VectorField::withJacobian) or affine form, so numerical results can be
 // compared with exact ones: pass DerivativeOptions::use_analytic_jacobian = false to force the

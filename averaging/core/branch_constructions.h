@@ -1,6 +1,6 @@
 #pragma once
-// The series method's constructions at a switching point (ANALYSIS.md "Series method at
-// hover"), built from a SwitchedMechanicalSystem as VectorFields:
+// The series method's constructions at a switching point (docs/theory/AVERAGING.md
+// §5.2), built from a SwitchedMechanicalSystem as VectorFields:
 //
 // Branch fields. Z_sigma(x) = f(x, sigma, tau = 0, Branch) and Y_sigma(x) = f(x, sigma, 1) -
 // f(x, sigma, 0) with the branch sigma forced: smooth across the surfaces, and with the Branch
@@ -153,7 +153,7 @@ struct SeriesAverageTerms {
   VectorEstimate average;              ///< their sum
 };
 /// One-sided terms at x. With fields.structured_brackets (the default) each branch's brackets
-/// come from the mechanical structure (ANALYSIS.md "Lie brackets": along u every branch field
+/// come from the mechanical structure (docs/theory/AVERAGING.md §3.2: along u every branch field
 /// is exactly quadratic), with d1 = D_u Z_0 b and d2 = D_u^2 Z_0 (b, b) taken exactly by a
 /// central first and second difference along [0; b] with a large step (checked against the
 /// half step), and D b (a q-derivative) by the Richardson tableau along two directions only:

@@ -2,8 +2,8 @@
 // Jets (taylor_jet.h) of the branch fields Z_sigma, Y_sigma of a SwitchedMechanicalSystem at a
 // point x* = [q*; u], built from a fit, so that higher-order averaging (higher_order_
 // averaging.h, paper eqs. 21-23) brackets them exactly instead of by nested finite differences
-// (ANALYSIS.md "Lie brackets": "exploit structure: along velocity directions every branch field
-// is exactly quadratic").
+// (docs/theory/AVERAGING.md §3.3: along the velocity directions every branch field is exactly
+// quadratic).
 //
 // How the fit works. With the Branch speed model each branch field is exactly quadratic in u
 // and Y_sigma = [0; b(q)] does not depend on u. So at every sample q the quadratic in u is

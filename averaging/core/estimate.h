@@ -1,7 +1,7 @@
 #pragma once
 // Results of numerical derivatives and Lie brackets: a value with an error estimate of the same
-// shape beside it (ANALYSIS.md, "Lie brackets": "an error estimate returned beside each
-// result"). error(i) estimates a bound of |value(i) - exact(i)|; it is designed (and tested) to
+// shape beside it (docs/theory/AVERAGING.md §3.2: every derivative comes with an error
+// estimate). error(i) estimates a bound of |value(i) - exact(i)|; it is designed (and tested) to
 // be on the safe side: on smooth fields it exceeds the true error, on piecewise-smooth fields
 // whose differences converge only like O(h) it is large and the entry is counted in
 // low_order_entries.

@@ -1,7 +1,7 @@
 #pragma once
 // Second- and third-order averaging by the exact pullback (paper Section III.B, eq. 11, applied
-// to the pullback of eq. 17 without truncating its series; ANALYSIS.md "Second- and third-order
-// averaging": higher orders of the exact method need D F(., t) at hover, where F has a kink).
+// to the pullback of eq. 17 without truncating its series; docs/theory/AVERAGING.md
+// §6.4: higher orders of the exact method need D F(., t) at hover, where F has a kink).
 //
 //   F(x, t) = (D phi_s(x))^-1 Z_0(phi_s(x)),   s = s(t),   G(x, t) = int_0^t F(x, r) dr,
 //   Lambda_1 = (1/T) int F,   Lambda_2 = 1/(2T) int [G, F],
@@ -18,7 +18,8 @@
 // AVERAGING_HIGHER_ORDER.md gives the figures).
 //
 // How F(., t) is differentiated: as a Taylor jet in x (taylor_jet.h), composed exactly along
-// the switched flow at a fixed crossing sequence (the one-sided choice of ANALYSIS.md):
+// the switched flow at a fixed crossing sequence (the one-sided choice, docs/theory/AVERAGING.md
+// §6.4):
 //   s_j(x) = -(u_k + sum_(i<j) s_i (b^i_k - b^(i+1)_k)) / b^j_k        (jet division),
 //   U(x)   = u + s b^J + sum_j s_j (b^j - b^(j+1)),                      (0-based segments)
 //   Z_0(q, U) = c(q) + L(q) (U - U*) + (U - U*)^T H(q) (U - U*) / 2     (exact: quadratic in u),

@@ -1,6 +1,6 @@
 #pragma once
-// First-order averaging after VOC by the exact pullback (ANALYSIS.md "First-order averaging
-// after VOC", method 2; paper Sections III.C-D, eqs. 13-16):
+// First-order averaging after VOC by the exact pullback (docs/theory/AVERAGING.md
+// §5.3; paper Sections III.C-D, eqs. 13-16):
 //   Lambda_1^exact(x) = (1/T) integral_0^T F(x, t) dt,
 //   F(x, t) = (D phi_s(x))^-1 Z_0(phi_s(x)),   s = s(t),
 // s(t) the zero-mean primitive of the zero-mean part of the input (periodic_input.h), Z_0 =
@@ -64,10 +64,10 @@
 // derivatives of it (about 10-20 control evaluations each, shared by every x with the same q
 // through control_cache).
 //
-// What the averaged state means (ANALYSIS.md): x and the VOC variable z coincide at the zeros of
-// s; report the flap excursion epsilon with every result; first-order averaging freezes every
-// position at its mean. Where b differs between branches the mean of s(t) b over the cycle is
-// not zero: the position rows of Lambda_1 are not just u. The exact pullback is then also
+// What the averaged state means (docs/theory/AVERAGING.md §4.3): x and the VOC variable z coincide
+// at the zeros of s; report the flap excursion epsilon with every result; first-order averaging
+// freezes every position at its mean. Where b differs between branches the mean of s(t) b over the
+// cycle is not zero: the position rows of Lambda_1 are not just u. The exact pullback is then also
 // discontinuous across the switching surface in the velocity rows (F picks up a factor
 // b^+/b^- on the crossing half-cycle, see test_exact_pullback): its value there is the mean of
 // the one-sided limits, and Jacobians across the surface see that jump (the Richardson error

@@ -1,6 +1,6 @@
 #pragma once
 // First-order averaging after VOC of a SwitchedMechanicalSystem, one entry point for both
-// methods of ANALYSIS.md ("First-order averaging after VOC", "Series method at hover"):
+// methods of docs/theory/AVERAGING.md (§5.1-§5.3):
 //   method exact  (exact_pullback.h): Lambda_1 = (1/T) int (D phi_s)^-1 Z_0(phi_s) dt, the model
 //                  as simulated (SpeedModel::Physical by default); terms reported: the mean of
 //                  Z_0 along the flow and the rest (the D phi_s^-1 part).

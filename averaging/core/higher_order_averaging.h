@@ -1,16 +1,16 @@
 #pragma once
 // Second- and third-order averaging (paper Section III.B, eq. 11; Section IV.B, eqs. 21-23;
-// ANALYSIS.md "Second- and third-order averaging"). For a T-periodic field F(x, t) (the pullback
+// docs/theory/AVERAGING.md §6). For a T-periodic field F(x, t) (the pullback
 // of eq. 17 after VOC), with G(x, t) = integral_0^t F(x, sigma) d sigma, the terms of the
 // complete averaging series are
 //   Lambda_1 = (1/T) int_0^T F dt,
 //   Lambda_2 = 1/(2T) int_0^T [G, F] dt,                                            (eq. 11)
 //   Lambda_3 = -(T/2) [Lambda_1, Lambda_2] + 1/(3T) int_0^T [G, [G, F]] dt.
-// Lambda_3 is the CORRECTED form of ANALYSIS.md: the paper prints +(T/2) [Lambda_1, Lambda_2];
-// tests/averaging/test_higher_order_magnus.cpp shows that the printed sign fails the Magnus
-// test (for x' = A(t) x the series is the Magnus expansion, (1/T) log Phi(T): with +T/2 the
-// error of Lambda_1 + Lambda_2 + Lambda_3 falls like T^2, with -T/2 like T^3). Brackets at a
-// fixed t act on x only.
+// Lambda_3 is the CORRECTED form (docs/theory/AVERAGING.md §6.2 derives it): the paper prints
+// +(T/2) [Lambda_1, Lambda_2]; tests/averaging/test_higher_order_magnus.cpp shows that the printed
+// sign fails the Magnus test (for x' = A(t) x the series is the Magnus expansion, (1/T) log Phi(T):
+// with +T/2 the error of Lambda_1 + Lambda_2 + Lambda_3 falls like T^2, with -T/2 like T^3).
+// Brackets at a fixed t act on x only.
 //
 // Three ways to evaluate them, all here:
 // 1. Integral form on any TimeVaryingVectorField (calcIntegralFormAverages): composite
@@ -33,8 +33,8 @@
 //    exact on the jets: Lambda_k(x*) and its Jacobian A_k = D Lambda_k(x*) without any nested
 //    finite difference. With jets of degree D, a bracket nested L deep is exact to degree D - L:
 //    Lambda_2 and A_2 need D >= 4, Lambda_3 and A_3 need D >= 5.
-// Convergence (ANALYSIS.md): the Magnus series converges when int_0^T ||A(t)|| dt < pi, A(t) =
-// D_x F(x*, t): calcMagnusCondition.
+// Convergence (docs/theory/AVERAGING.md §6.5): the Magnus series converges when
+// int_0^T ||A(t)|| dt < pi, A(t) = D_x F(x*, t): calcMagnusCondition.
 #include <Eigen/Dense>
 #include <functional>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // Second- and third-order averaging of a SwitchedMechanicalSystem by the series method (paper
-// Section IV.B, eqs. 21-23; ANALYSIS.md "Second- and third-order averaging", "Series method at
-// hover"): eq. 11 applied to the truncated pullback of the construction's fields,
+// Section IV.B, eqs. 21-23; docs/theory/AVERAGING.md §6.4, §5.2): eq. 11 applied to the truncated
+// pullback of the construction's fields,
 //   F(x, t) = sum_a f_a(t) V_a(x),
 //   smoothed(n):  V = (Z_0, [Y, Z_0], [Y, [Y, Z_0]]) of the atan-smoothed Z and Y, f = (1, s,
 //   s^2/2)
@@ -18,8 +18,8 @@
 // as the weights mu(x) do at first order; at the switching surface it is the mean of the
 // one-sided derivatives, like every quantity there.
 // Brackets at a fixed t act on x with the branch side frozen: the one-sided derivatives of the
-// branch fields (ANALYSIS.md "Higher orders ... need D F(., t) at hover, where F has a kink: use
-// one-sided derivatives of the branch fields").
+// branch fields (docs/theory/AVERAGING.md §6.4: at hover F has a kink, and the one-sided
+// derivatives of the branch fields are used).
 // Error estimates: every value and Jacobian is computed from the fit_degree and the
 // check_degree fits of the branch fields; their difference (times safety_factor), plus the
 // coefficient quadrature and the Richardson error of the coefficient derivatives, is reported.

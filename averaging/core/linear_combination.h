@@ -1,6 +1,6 @@
 #pragma once
 // Linear combinations of vector fields, sum_k c_k V_k(x): the biased drift Z_0 = Z + tau_0 Y
-// (ANALYSIS.md: a bias tau_0 belongs to the drift) and the first-order average
+// (docs/theory/AVERAGING.md §2.3: a bias tau_0 belongs to the drift) and the first-order average
 // Lambda_1 = Z_0 + <s> [Y, Z_0] + <s^2/2> [Y, [Y, Z_0]] (eqs. 17-18).
 // Values carry the error bound sum_k |c_k| e_k plus the rounding of the sum. Hints combine
 // safely: scale = elementwise min of the terms' scales; quadratic coordinates = those shared by

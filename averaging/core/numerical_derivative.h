@@ -2,7 +2,7 @@
 // Derivatives of a vector field V: R^n -> R^n at a point x, each with an error estimate:
 //   the directional derivative DV(x) v = d/dt V(x + t v) at t = 0   (one Lie bracket term), and
 //   the Jacobian DV(x) (n x n), column j = DV(x) e_j                 (A = D Lambda, eq. 20).
-// ANALYSIS.md "Lie brackets": central differences with per-coordinate scaled steps and
+// docs/theory/AVERAGING.md §3.2: central differences with per-coordinate scaled steps and
 // Richardson extrapolation, error estimate beside each result, exact derivatives along the
 // velocity directions in which the fields are exactly quadratic.
 //
@@ -23,12 +23,12 @@
 // DZ(x) [1; 0] goes through the tableau (about 10-20 evaluations, error ~1e-13 relative),
 // DZ(x) [0; 1] = [1; 0] takes 4 evaluations and is exact to rounding.
 // Switching surfaces: a field that is smooth on each side of x_i = 0 but not across it (the
-// exact Lambda_1 in a switching velocity, ANALYSIS.md: on the surface a quantity is the mean of
-// its one-sided limits) can name i in DerivativeOptions::surface_coordinates. Where x_i == 0
-// exactly and the direction moves x_i, the tableau part uses RichardsonExpansion::AllPowers
-// (richardson_derivative.h): the result is the mean of the one-sided derivatives, converged and
-// with a tableau error estimate, instead of an O(h) tableau that runs every row. Off the surface
-// (x_i != 0) nothing changes.
+// exact Lambda_1 in a switching velocity, docs/theory/AVERAGING.md §2.2: on the surface a quantity
+// is the mean of its one-sided limits) can name i in DerivativeOptions::surface_coordinates. Where
+// x_i == 0 exactly and the direction moves x_i, the tableau part uses
+// RichardsonExpansion::AllPowers (richardson_derivative.h): the result is the mean of the one-sided
+// derivatives, converged and with a tableau error estimate, instead of an O(h) tableau that runs
+// every row. Off the surface (x_i != 0) nothing changes.
 // Error estimates are designed to bound the true error on smooth fields (tested on fields with
 // known derivatives) and to stay large where differences converge only like O(h) (fields that
 // are piecewise smooth across a switching surface; see richardson_derivative.h).

@@ -2,9 +2,9 @@
 // One-sided derivatives g'(0+) and g'(0-) of a vector path that is smooth on each side of t = 0
 // but may have a kink or a jump at 0: the derivative of an averaged field along a switching
 // velocity, where the instants at which the flow of s(t) Y crosses the switching surface move
-// with x (ANALYSIS.md: on the surface a quantity is the mean of its one-sided limits; the exact
-// pullback of exact_higher_order.h jumps across phi-dot = 0, so central differences, which see
-// jump / 2h, cannot be used there).
+// with x (docs/theory/AVERAGING.md §2.2: on the surface a quantity is the mean of its one-sided
+// limits; the exact pullback of exact_higher_order.h jumps across phi-dot = 0, so central
+// differences, which see jump / 2h, cannot be used there).
 //
 // How it works. The path is sampled on one side only, at t_i = d h_0 / 2^i (d = +1 or -1,
 // i = 0..levels), never at t = 0 itself (its value there is a mean over both sides, not the

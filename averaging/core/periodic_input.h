@@ -1,8 +1,9 @@
 #pragma once
 // The T-periodic scalar input of x-dot = Z(x) + Y(x) tau(t) (paper eqs. 6-7, generalized):
 //   tau(t) = tau_0 + sum_(k=1..K) (a_k cos(k omega t) + b_k sin(k omega t)),   T = 2 pi / omega.
-// ANALYSIS.md: the bias tau_0 belongs to the drift (Z_0 = Z + tau_0 Y); the pullback of eq. 17
-// runs along the zero-mean part tau~ = tau - tau_0 only, with the zero-mean primitive
+// docs/theory/AVERAGING.md §2.3: the bias tau_0 belongs to the drift (Z_0 = Z + tau_0 Y);
+// the pullback of eq. 17 runs along the zero-mean part tau~ = tau - tau_0 only, with the
+// zero-mean primitive
 //   s(t) = integral_0^t tau~ - < integral_0^t tau~ >
 //        = sum_k (a_k sin(k omega t) - b_k cos(k omega t)) / (k omega)      (closed form),
 // so s' = tau~, <s> = 0 by construction, and the period averages of eq. 17-18 are

@@ -1,8 +1,8 @@
 #pragma once
 // The derivative g'(0) of a vector-valued path t -> g(t) in R^n by central differences and
 // Richardson extrapolation in a Ridders tableau, with an error estimate for every entry.
-// This is the engine behind every numerical derivative of a field (ANALYSIS.md, "Lie
-// brackets": central differences, Richardson extrapolation, error estimate beside each result);
+// This is the engine behind every numerical derivative of a field (docs/theory/AVERAGING.md
+// §3.2: central differences, Richardson extrapolation, error estimate beside each result);
 // numerical_derivative.h applies it to g(t) = V(x + t v).
 //
 // How it works. Row i uses the step h_i = h_0 / c^i (c = step_ratio) and the central difference
@@ -30,11 +30,11 @@
 // c^-1), the entry counts as low order and its error is raised to safety_factor times the
 // geometric tail bound |d_K| rho / (1 - rho) + |kept - A(K, m)| (rho the larger ratio, capped at
 // max_tail_ratio). At a kink lying exactly at t = 0 central differences return the mean of the
-// two one-sided derivatives (+ O(h)), the convention of ANALYSIS.md for quantities on the
-// switching surface. A kink closer to 0 than the finest step h_min = h_0 / c^(max_levels - 1)
-// cannot be told apart from one at 0: the result is that mean, flagged low order.
-// include_one_sided_gap widens the estimate by |D+ - D-| for that case (also for C^1 kinks,
-// jumps of g'', near the finest step, which the order test can miss).
+// two one-sided derivatives (+ O(h)), the convention of docs/theory/AVERAGING.md §2.2 for
+// quantities on the switching surface. A kink closer to 0 than the finest step
+// h_min = h_0 / c^(max_levels - 1) cannot be told apart from one at 0: the result is that mean,
+// flagged low order. include_one_sided_gap widens the estimate by |D+ - D-| for that case
+// (also for C^1 kinks, jumps of g'', near the finest step, which the order test can miss).
 // A path known to be smooth on each side of t = 0 but not across it (x on a switching surface,
 // the direction crossing it): RichardsonExpansion::AllPowers. With g(t) = g0 + a_1+ t + a_2+ t^2
 // + ... for t > 0 and a_k- for t < 0, the central difference is

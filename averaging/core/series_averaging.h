@@ -1,6 +1,6 @@
 #pragma once
 // First-order averaging after the variation of constants, series method (paper Section III.C-D,
-// eqs. 17-18; ANALYSIS.md "First-order averaging after VOC", method 1).
+// eqs. 17-18; docs/theory/AVERAGING.md §5.1).
 // For x-dot = Z(x) + Y(x) tau(t) with tau = tau_0 + tau~ (periodic_input.h), the bias joins the
 // drift, Z_0 = Z + tau_0 Y, and the pullback of Z_0 along the flow of s(t) Y is
 //   F(x, t) = Z_0 + s(t) [Y, Z_0] + (s(t)^2 / 2) [Y, [Y, Z_0]] + ...                 (eq. 17)
@@ -57,7 +57,7 @@ FirstOrderSeriesFields makeFirstOrderSeriesFields(const VectorField& drift,
                                                   const PeriodicInput& input,
                                                   const SeriesOptions& options = {});
 
-/// Every term of Lambda_1^series at one point (ANALYSIS.md "Lambda_terms").
+/// Every term of Lambda_1^series at one point (docs/theory/AVERAGING.md §5.4).
 struct FirstOrderSeriesTerms {
   VectorEstimate biased_drift;            ///< Z_0(x)
   VectorEstimate single_bracket;          ///< [Y, Z_0](x)

@@ -1,6 +1,6 @@
 #pragma once
-// Stability of the averaged system (paper eqs. 20, 23, 24; ANALYSIS.md "Stability of the
-// averaged system"): A = D Lambda(x*) at the trim point, its eigenvalues and eigenvectors with
+// Stability of the averaged system (paper eqs. 20, 23, 24; docs/theory/AVERAGING.md
+// §8.1): A = D Lambda(x*) at the trim point, its eigenvalues and eigenvectors with
 // error estimates and mode labels, a verdict that reports neutral modes separately, and the
 // split of A into the contributions of the terms of Lambda (A = A_d + A_c for the series
 // method, per-term contributions, "Lambda_terms", in general).

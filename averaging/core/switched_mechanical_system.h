@@ -1,7 +1,7 @@
 #pragma once
 // The control-affine mechanical system the averaging works on, as plain callables (Eigen
-// only), with the stroke-reversal switch made explicit (ANALYSIS.md, "The control-affine
-// system" and "Series method at hover").
+// only), with the stroke-reversal switch made explicit (docs/theory/AVERAGING.md
+// §2 and §5.2).
 //
 //   x = [q; u] (dimension nq + nu), x-dot = Z(x) + Y(x) tau  (paper eq. 6),
 //   Y(x) = [0; b(q)] with b = M^-1 B (independent of u),
@@ -15,7 +15,8 @@
 // Two speed models (how the strip speed |v_p| of the aerodynamics is taken):
 //   Physical: |v_p| itself (the model as simulated),
 //   Branch:   sigma (v_p . e_s), e_s the strip's unit flapping direction: each branch field is
-//             then exactly quadratic in u (ANALYSIS.md), the basis of the series method's
+//             then exactly quadratic in u (docs/theory/AVERAGING.md §5.2), the basis of the
+//             series method's
 //             `one-sided` and `smoothed` constructions.
 // The Simbody adapter (averaging/adapter) fills this from a FlapModel; tests fill it with
 // analytic switched systems.

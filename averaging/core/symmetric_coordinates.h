@@ -1,6 +1,6 @@
 #pragma once
-// Symmetric and antisymmetric coordinates of a mirror-symmetric two-wing model (ANALYSIS.md
-// "Stability of the averaged system"; paper eq. 20: the 6 symmetric coordinates
+// Symmetric and antisymmetric coordinates of a mirror-symmetric two-wing model
+// (docs/theory/AVERAGING.md §8.2; paper eq. 20: the 6 symmetric coordinates
 // z, phi, theta, w, phi-dot, theta-dot with phi = (phi_L + phi_R) / 2).
 //
 // The mirror (left <-> right) maps x to M x: mirrored pairs (phi_L, phi_R) swap, coordinates in
@@ -18,7 +18,9 @@
 //   A_ss(phi, phi) = A_LL + A_LR (both wings),  A_ss(z, phi) = A_zL + A_zR = 2 A_zL,
 //   A_ss(phi, z) = (A_Lz + A_Rz) / 2 = A_Lz,    A_aa(phi_a, phi_a) = A_LL - A_LR.
 // Whether the antisymmetric flap offset phi_L - phi_R is neutral is a property of the model,
-// not of this decomposition: A_aa's eigenvalues say it (docs/FLOQUET.md measures it).
+// not of this decomposition: A_aa's eigenvalues say it. On the free-pitch hawkmoth it is not
+// neutral (averaged -3.7 and -35.5 1/s; Floquet multipliers 0.788 and 0.284: docs/FLOQUET.md,
+// docs/theory/AVERAGING.md §8.2).
 // Error propagation: |T A T^-1 - T A_exact T^-1| <= |T| A_error |T^-1| entrywise.
 // Worked example (tests/averaging/test_stability.cpp, 8 states
 // x = [z, phi_L, phi_R, theta, w, phi-dot_L, phi-dot_R, theta-dot]):
@@ -83,7 +85,7 @@ struct SymmetricDecomposition {
   /// accuracy of A.
   bool coupling_within_error = true;
   StabilityResult symmetric_stability;      ///< eigen-analysis of A_ss (names from the spec)
-  StabilityResult antisymmetric_stability;  ///< of A_aa (the neutral flap offset shows here)
+  StabilityResult antisymmetric_stability;  ///< of A_aa (whether the flap offset is neutral)
 };
 
 /// T, T A T^-1, its blocks and their eigenvalues. a: n x n (error may be empty). options: as

@@ -1,8 +1,9 @@
 #pragma once
 // Truncated multivariate Taylor polynomials ("jets") of vector fields at a point x*, and Lie
 // brackets computed on them exactly: the way higher-order averaging (paper eqs. 11, 21-23)
-// takes nested brackets and their Jacobians without nested finite differences (ANALYSIS.md
-// "Lie brackets": nested derivatives of order 4-6 by plain finite differences are noise).
+// takes nested brackets and their Jacobians without nested finite differences
+// (docs/theory/AVERAGING.md §3.3: nested derivatives of order 4-6 by plain finite differences are
+// noise).
 //
 // A jet of degree D of a scalar function f at x* in n variables is the polynomial
 //   f(x* + d) = sum over multi-indices m with |m| <= D of  c_m d^m   (+ O(|d|^(D+1))),

@@ -1,6 +1,6 @@
 #pragma once
-// Trim: the averaged equilibrium (paper Section IV.A, eq. 19; ANALYSIS.md "Trim (balance,
-// eq. 19)" and "First-order averaging after VOC", operating point).
+// Trim: the averaged equilibrium (paper Section IV.A, eq. 19; docs/theory/AVERAGING.md
+// §7 and §5.3).
 //
 // What is solved. Lambda(x; P) is an averaged field (Lambda_1, Lambda_1 + Lambda_2, ...) of the
 // state x = [q; u] (dimension n = nq + nu) that depends on named input parameters P (dimension
@@ -17,7 +17,7 @@
 // s(t) b is not zero, the position rows of Lambda are not just q-dot = u, and zero net drift
 // needs small non-zero mean velocities (about 2 mm/s of heave for the hawkmoth). Fixing u = 0
 // and solving for U alone leaves those rows unbalanced; trim therefore solves for the velocities
-// and the parameters together, with the positions fixed (ANALYSIS.md).
+// and the parameters together, with the positions fixed (docs/theory/AVERAGING.md §7.1).
 //
 // Method. Gauss-Newton with a backtracking (Armijo) line search on the merit
 // phi = ||r_s||_2^2, r_s = W Lambda. Each iteration:

@@ -4,7 +4,7 @@
 // (periodic/core/switched_flow.h), started at t = 0 on the branches the flow leaves the
 // surfaces to (initialBranches). Every run uses the same grid t_i = i T / steps, only the steps
 // containing a reversal are split at the located crossing, so finite differences of P carry
-// the saltation of the reversals and no step-size-control noise (ANALYSIS.md).
+// the saltation of the reversals and no step-size-control noise (docs/theory/AVERAGING.md §9.1).
 //
 //   FlapPeriodMap map(FlapVectorField(model), {.steps_per_period = 200, .threads = 2});
 //   map.setAmplitude(U);
@@ -26,7 +26,7 @@
 namespace flapbody::periodic {
 
 struct PeriodMapOptions {
-  int steps_per_period = 200;           ///< RK4 steps per period T (ANALYSIS.md: T/200)
+  int steps_per_period = 200;           ///< RK4 steps per period (docs/theory/AVERAGING.md §9.1)
   double event_time_tolerance = 1e-13;  ///< event bracket width relative to the step
   double probe_time_fraction = 1e-6;    ///< initialBranches probe step, in periods
   int threads = 1;                      ///< fields used by batch() (>= 1)

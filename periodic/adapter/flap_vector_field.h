@@ -1,7 +1,6 @@
 #pragma once
 // The time-periodic switched vector field of a built FlapModel, the object the period map
-// integrates (ANALYSIS.md "Periodic orbit and Floquet analysis"; MODEL.md "Input torque and
-// stroke reversal"):
+// integrates (docs/theory/AVERAGING.md §9.1; docs/theory/MODEL.md §6, §7):
 //   x' = f(t, x, sigma),  x = [free q; free u] in FlapModel::getStateNames() order,
 //   f = [q-dot; u-dot] after realize(Acceleration) with the State's time t, its free q and u
 //       set from x, each switched wing's stroke branch set to sigma_k (eta = alpha_m for +1,

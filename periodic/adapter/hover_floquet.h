@@ -1,6 +1,6 @@
 #pragma once
-// Monodromy matrix and Floquet analysis on a FlapModel's periodic orbit (ANALYSIS.md
-// "Periodic orbit and Floquet analysis"):
+// Monodromy matrix and Floquet analysis on a FlapModel's periodic orbit (docs/theory/AVERAGING.md
+// §9.3-§9.4):
 //   Phi = d x(T) / d x(0) at x*(0), FULL state (not the symmetric subspace: the antisymmetric
 //   modes are part of the verdict), by central differences with Richardson extrapolation of
 //   full-period runs of the fixed-step period map (periodic/core/monodromy.h): every perturbed
@@ -14,8 +14,9 @@
 //   adapter).
 // Neutral directions: e_c for every cyclic coordinate c ("heave (cyclic)": exact, a symmetry of
 // the field), and for a mirror-symmetric two-wing model the candidate antisymmetric flap offset
-// v = e_phiL - e_phiR ("antisymmetric flap offset flap_left - flap_right"; ANALYSIS.md expects
-// it neutral: no restoring moment on phi_L - phi_R with a horizontal stroke plane). A candidate
+// v = e_phiL - e_phiR ("antisymmetric flap offset flap_left - flap_right"; the original
+// specification expected it neutral: no restoring moment on phi_L - phi_R with a horizontal
+// stroke plane; docs/theory/AVERAGING.md §8.2). A candidate
 // is tested, not assumed: it is passed to the Floquet analysis as neutral only if
 // ||S^-1 (Phi - I) v|| / ||S^-1 v|| <= detection_tolerance (S = the coordinate scales);
 // otherwise it is reported in `rejected_neutral` with that residual (on the free-pitch hawkmoth

@@ -14,8 +14,9 @@ namespace sb = SimTK;
 
 namespace {
 
-/// The guess of ANALYSIS.md at amplitude U: phi(0) = -b_phi sum_k a_k / (k omega)^2 (a_1
-/// includes U), velocities zero, settled on the periodic flap with the body at rest.
+/// The guess of docs/theory/AVERAGING.md §9.2 at amplitude U:
+/// phi(0) = -b_phi sum_k a_k / (k omega)^2 (a_1 includes U), velocities zero, settled on the
+/// periodic flap with the body at rest.
 Eigen::VectorXd makeGuessState(const FlapModel& model, double U, int settle_periods) {
   sb::State s = model.getDefaultState();
   model.updInput(s).amplitude = U;

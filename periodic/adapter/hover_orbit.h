@@ -1,6 +1,6 @@
 #pragma once
-// The hover periodic orbit of a FlapModel by shooting on its period map (ANALYSIS.md "Periodic
-// orbit and Floquet analysis"):
+// The hover periodic orbit of a FlapModel by shooting on its period map (docs/theory/AVERAGING.md
+// §9.2):
 //   x*(T) = x*(0) with zero net drift of every cyclic coordinate (orbit_structure.h).
 // Unknowns y: the state at t = 0 without the cyclic coordinates (these stay at their guess,
 // 0 by default: shifting them shifts the orbit), in the symmetric subspace for a mirror-
@@ -11,12 +11,12 @@
 // imposed). Newton with least-norm steps and a line search (periodic/core/shooting.h); the
 // period map is fixed-step RK4 with located stroke reversals (flap_period_map.h).
 //
-// Initial guess (ANALYSIS.md): U_guess (the caller passes the averaged trim; default eq. 19 of
-// plugin/hover_figures.h), each actuated flap at phi(0) = -U b_phi / omega^2 with every velocity
-// zero, then settled on its periodic flap by simulated periods (plugin settleOnPeriodicFlap:
-// the flap re-centred on its cycle mean, the body kept at rest), then the NAME=VALUE guesses.
-// Models without a cyclic coordinate (a forced pendulum) have no drift condition: U is the
-// given or the model's amplitude and only periodicity is solved.
+// Initial guess (docs/theory/AVERAGING.md §9.2): U_guess (the caller passes the averaged trim;
+// default eq. 19 of plugin/hover_figures.h), each actuated flap at phi(0) = -U b_phi / omega^2 with
+// every velocity zero, then settled on its periodic flap by simulated periods (plugin
+// settleOnPeriodicFlap: the flap re-centred on its cycle mean, the body kept at rest), then the
+// NAME=VALUE guesses. Models without a cyclic coordinate (a forced pendulum) have no drift
+// condition: U is the given or the model's amplitude and only periodicity is solved.
 //
 //   HoverOrbitOptions o;  o.U_guess = averaged_trim.U;  o.threads = 2;
 //   FlapPeriodMap map(FlapVectorField(model), {.steps_per_period = 200, .threads = 2});

@@ -1,5 +1,5 @@
 #pragma once
-// Floquet analysis of a monodromy matrix (ANALYSIS.md, "Periodic orbit and Floquet analysis"):
+// Floquet analysis of a monodromy matrix (docs/theory/AVERAGING.md §9.4):
 // multipliers, exponents, neutral directions, the stability verdict, the real logarithm
 // A_floquet = (1/T) log Phi, and matching of multipliers with an averaged Jacobian's modes.
 //
@@ -51,7 +51,7 @@
 //   cost_ij = multiplier_weight * |mu_i - exp(lambda_j T)|
 //           + eigenvector_weight * (1 - |x_i^H v_j| / (|x_i| |v_j|))
 // (eigenvectors in the same coordinates; eigenvector_weight = 0, the default, matches in
-// multiplier space alone, as ANALYSIS.md asks: "Compare with averaging in multiplier space").
+// multiplier space alone, docs/theory/AVERAGING.md §9.5).
 // Eigenvalues of the smoothed series far outside |Im lambda| < pi/T map to multipliers near
 // zero and pair with the small multipliers.
 //

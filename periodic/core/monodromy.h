@@ -1,7 +1,7 @@
 #pragma once
 // Monodromy matrix Phi = d x(T) / d x(0) of a period map by central finite differences, with an
-// error estimate, and a step study over integrator step counts (ANALYSIS.md, "Periodic orbit
-// and Floquet analysis": "Show a step study").
+// error estimate, and a step study over integrator step counts (docs/theory/AVERAGING.md
+// §9.3).
 //
 // Differences. P: R^n -> R^n is the period map (a full-period simulation, e.g. flowMap() of
 // switched_flow.h). Column j of Phi:

@@ -1,8 +1,7 @@
 #pragma once
 // Periodic orbit by shooting: Newton on a residual of period-map differences, with finite-
-// difference Jacobians, least-norm steps and a backtracking line search (ANALYSIS.md,
-// "Periodic orbit and Floquet analysis": "Newton with a line search and a least-norm step
-// (neutral directions make the Jacobian singular)").
+// difference Jacobians, least-norm steps and a backtracking line search (docs/theory/AVERAGING.md
+// §9.2: neutral directions make the Jacobian singular, so the step is least-norm).
 //
 // The problem. Unknowns y (dimension m): the state at t = 0 without the cyclic coordinates,
 // plus the trim parameters p (one per drift condition: U for hover). Residual r(y) (dimension

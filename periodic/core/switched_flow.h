@@ -1,8 +1,8 @@
 #pragma once
 // Fixed-step integration of a switched ODE with located switching events: the flow map whose
-// finite differences are the monodromy matrix (ANALYSIS.md, "Periodic orbit and Floquet
-// analysis": "Finite differences through an adaptive, event-locating integrator are noise
-// unless the step sequence is the same for all perturbed runs").
+// finite differences are the monodromy matrix (docs/theory/AVERAGING.md §9.1:
+// finite differences through an adaptive, event-locating integrator are noise unless every
+// perturbed run takes the same step sequence).
 //
 // The system. x-dot = f(t, x, sigma), x of dimension n, sigma a vector of m branch signs
 // (+1/-1), one per switch k. Switch k's branch is the sign of its switching function g_k(t, x):
@@ -13,9 +13,10 @@
 // The scheme. Classic 4th-order Runge-Kutta (RK4) on the uniform grid t_i = t0 + i h,
 // h = (t1 - t0) / steps. Why RK4: the period map of a flapping model costs one model evaluation
 // per stage and the Jacobian needs 2n to 4n period maps, so stages are the cost; RK4 is the
-// cheapest explicit scheme whose error at T/200 (ANALYSIS.md) is far below the finite-difference
-// truncation; it has no embedded error estimate, which is not needed: the accuracy is measured
-// by a step study (monodromy.h), where its order 4 shows as a slope 4 (tests/periodic).
+// cheapest explicit scheme whose error at T/200 (docs/theory/AVERAGING.md §9.1) is far below the
+// finite-difference truncation; it has no embedded error estimate, which is not needed: the
+// accuracy is measured by a step study (monodromy.h), where its order 4 shows as a slope 4
+// (tests/periodic).
 //
 // Events. After each (partial) step from (t_a, x_a) to t_b on branches sigma, every switch k
 // with sigma_k g_k(t_b, x_b) < 0 has crossed. For each such k the crossing time of the DISCRETE
@@ -81,7 +82,7 @@ struct SwitchedOde {
 
 struct FixedStepOptions {
   /// Number of uniform RK4 steps over [t0, t1] (h = (t1 - t0) / steps). For a period map,
-  /// steps per period: ANALYSIS.md suggests T/200.
+  /// steps per period: T/200 (docs/theory/AVERAGING.md §9.1).
   int steps = 200;
   /// Bracket width at which the event root finder stops, relative to h. 1e-13 puts the event
   /// within ~1e-13 h of the discrete crossing: the finite-difference noise it causes is

@@ -1,6 +1,5 @@
 // First-order averaged trim and stability of built models (averaging/adapter/averaged_hover.h;
-// ANALYSIS.md "Trim (balance, eq. 19)", "Series method at hover", "Stability of the averaged
-// system"), checked against closed forms:
+// docs/theory/AVERAGING.md §7, §5.2, §8), checked against closed forms:
 //  - the hawkmoth: numerical U_trim against eq. 19 (both methods), the exact method's heave and
 //    flap damping A_44, A_55 against their closed forms, the small mean heave velocity of the
 //    trim, the linear growth of the smoothed series' A_44 with n, a sine input;
@@ -42,10 +41,11 @@ const std::string kHawkmothJson = kSourceDir + "/urdf/morphology/hawkmoth.json";
 // Required: the numerical U_trim of the hawkmoth lies within 2 % of eq. 19 (the exact plate's
 // flap-heave inertial coupling and the switching of b = M^-1 B move it by about a percent).
 constexpr double kEq19HawkmothRelTol = 0.02;
-// Required: the closed forms of A_44 and A_55 neglect the body coupling (ANALYSIS.md: "both
-// wings, body coupling neglected, at the eq.-19 torque"): 5 %.
+// Required: the closed forms of A_44 and A_55 neglect the body coupling (docs/theory/AVERAGING.md
+// §5.5: both wings, body coupling neglected, at the eq.-19 torque): 5 %.
 constexpr double kDampingRelTol = 0.05;
-// ANALYSIS.md: "about 2 mm/s of heave" for the trim's mean heave velocity: accept 1-4 mm/s.
+// docs/theory/AVERAGING.md §7.1: "about 2 mm/s of heave" for the trim's mean heave velocity: accept
+// 1-4 mm/s.
 constexpr double kMeanHeaveMin = 1e-3, kMeanHeaveMax = 4e-3;
 // w* = -<s b_z> holds up to the shift of the switching instants by the trimmed flap rates
 // (small velocities, O(1e-2) relative at most).
@@ -53,7 +53,7 @@ constexpr double kMeanHeaveSignRelTol = 0.05;
 // <s b_z> at rest from the exact pullback's quadrature against its closed form from the two
 // branches' b (the same quantity; quadrature error only).
 constexpr double kMeanHeaveClosedRelTol = 1e-4;
-// The n-slope of the smoothed series' A_44 (ANALYSIS.md): "to a few percent" (the issue); the
+// The n-slope of the smoothed series' A_44 (docs/theory/AVERAGING.md §5.5): to a few percent; the
 // n-independent part (the exact damping, a few 1/s) cancels in the difference of two n.
 constexpr double kSlopeRelTol = 0.05;
 // Measured at U_eq19: -0.21 % (13 Dec 2026); 1 % leaves room for the speed-up's changes within
@@ -175,14 +175,15 @@ void checkExactHeaveDampingMatchesClosedForm() {
   const AveragedStability& a = hawkmothExact();
   ASSERT_TRUE(a.has_symmetric) << a.symmetric_note;
   const HoverFigures& h = hawkmothFigures();
-  // A_44 = -rho C_La cos^2(alpha_m) I_11 phi-dot_ref / (pi m_v) (ANALYSIS.md; -3.87 1/s).
+  // A_44 = -rho C_La cos^2(alpha_m) I_11 phi-dot_ref / (pi m_v) (docs/theory/AVERAGING.md (A14);
+  // -3.87 1/s).
   const double ca = std::cos(h.alpha_m);
   const double closed =
       -h.air_density * h.lift_slope * ca * ca * h.I_11 * h.flap_rate_amplitude / (M_PI * h.m_v);
   const double a44 = a.symmetric.symmetric_block.value(kW, kW);
   std::printf("hawkmoth exact: A_44 = %.6g +- %.2g 1/s, closed form %.6g (rel. diff. %.4g)\n", a44,
               a.symmetric.symmetric_block.error(kW, kW), closed, a44 / closed - 1);
-  EXPECT_NEAR(closed, -3.87, 0.01);  // the figure ANALYSIS.md quotes
+  EXPECT_NEAR(closed, -3.87, 0.01);  // the figure docs/theory/AVERAGING.md §5.5 quotes
   EXPECT_NEAR(a44, closed, kDampingRelTol * std::abs(closed));
 }
 
@@ -190,14 +191,15 @@ void checkExactFlapDampingMatchesClosedForm() {
   const AveragedStability& a = hawkmothExact();
   ASSERT_TRUE(a.has_symmetric) << a.symmetric_note;
   const HoverFigures& h = hawkmothFigures();
-  // A_55 = -2 rho C_La sin^2(alpha_m) I_31 phi-dot_ref / (pi I_F) (ANALYSIS.md; -39.0 1/s).
+  // A_55 = -2 rho C_La sin^2(alpha_m) I_31 phi-dot_ref / (pi I_F) (docs/theory/AVERAGING.md (A15);
+  // -39.0 1/s).
   const double sa = std::sin(h.alpha_m);
   const double closed =
       -2 * h.air_density * h.lift_slope * sa * sa * h.I_31 * h.flap_rate_amplitude / (M_PI * h.I_F);
   const double a55 = a.symmetric.symmetric_block.value(kPhiDot, kPhiDot);
   std::printf("hawkmoth exact: A_55 = %.6g +- %.2g 1/s, closed form %.6g (rel. diff. %.4g)\n", a55,
               a.symmetric.symmetric_block.error(kPhiDot, kPhiDot), closed, a55 / closed - 1);
-  EXPECT_NEAR(closed, -39.0, 0.1);  // the figure ANALYSIS.md quotes
+  EXPECT_NEAR(closed, -39.0, 0.1);  // the figure docs/theory/AVERAGING.md §5.5 quotes
   EXPECT_NEAR(a55, closed, kDampingRelTol * std::abs(closed));
 }
 
@@ -213,7 +215,7 @@ void checkTrimHasSmallMeanHeaveVelocity() {
   EXPECT_GT(std::abs(mean_w), kMeanHeaveMin);
   EXPECT_LT(std::abs(mean_w), kMeanHeaveMax);
   // The height does not drift at the averaged equilibrium although w != 0: the position row
-  // of Lambda_1 is w + <s b_z>, not w (ANALYSIS.md).
+  // of Lambda_1 is w + <s b_z>, not w (docs/theory/AVERAGING.md §7.1).
   EXPECT_LT(std::abs(t.trim.residual[z]), 1e-3 * std::abs(mean_w));
   // The sign: the heave row of Lambda_1 is w + <s b_z> (the mean of the flow's displacement
   // s(t) b_z, b = M^-1 B, which switches with the wing pitch). At zero velocities it is
@@ -249,7 +251,7 @@ void checkTrimHasSmallMeanHeaveVelocity() {
 
 TEST(averaged_hover, HawkmothSmoothedSeriesHeaveEntryGrowsLinearlyInN) {
   const HoverFigures& h = hawkmothFigures();
-  // A_44^series = -(2n/pi) g cot(alpha_m) I_11 / I_21 (ANALYSIS.md "Series method at hover").
+  // A_44^series = -(2n/pi) g cot(alpha_m) I_11 / I_21 (docs/theory/AVERAGING.md (A13), §5.5).
   const double slope_closed =
       -(2 / M_PI) * h.gravity / std::tan(h.alpha_m) * h.I_11 / h.I_21;  // [1/s^2]
   const double n1 = 10, n2 = 20;

@@ -1,7 +1,7 @@
 // The averaging theorem on the hawkmoth, compared the way
-// ANALYSIS.md says: first-order averaging freezes the positions at their means, so the full
-// simulation starts on the symmetric flap about phi_bar = 0 (phi(0) = -U b_phi / omega^2, the
-// `harmonic` start) with the averaged velocities, and the comparison is stroboscopic
+// docs/theory/AVERAGING.md §4.3 says: first-order averaging freezes the positions at their means,
+// so the full simulation starts on the symmetric flap about phi_bar = 0 (phi(0) = -U b_phi /
+// omega^2, the `harmonic` start) with the averaged velocities, and the comparison is stroboscopic
 // through cycle means: the mean heave rate over cycle n, (z(nT) - z((n-1)T)) / T, against
 // the averaged heave rate over the same cycle. (Starting at phi(0) = 0 instead puts the
 // wings' mean at +epsilon = +60 deg, an orbit first-order averaging does not describe.)

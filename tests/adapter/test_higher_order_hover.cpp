@@ -1,5 +1,5 @@
 // Second- and third-order averaging of the hawkmoth (averaging/adapter/higher_order_hover.h;
-// paper Section IV.B, eqs. 21-24; ANALYSIS.md "Second- and third-order averaging"):
+// paper Section IV.B, eqs. 21-24; docs/theory/AVERAGING.md §6):
 //  - the jets of the fitted branch fields reproduce the first-order one-sided series of
 //    averaged_hover.h (A_1 entry by entry, within the error estimates): the fit and the exact
 //    brackets are checked against the independent Richardson/structured computation;

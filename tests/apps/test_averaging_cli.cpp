@@ -1,7 +1,7 @@
 // `flapbody trim` and `flapbody stability` through the real command line (FLAPBODY_EXE):
 // bad input gives a non-zero exit status and a message on stderr naming the problem (the
 // option, the missing element, the coordinate names); `stability --json` carries every key the
-// issue and ANALYSIS.md ("Trim", "Stability of the averaged system") ask for.
+// issue and docs/theory/AVERAGING.md §7 and §8 ask for.
 // Only two hawkmoth averaging runs (one exact, one series) are made, once per test binary (a
 // static cache), since each takes seconds; every bad-input case fails before any averaging.
 #include <gtest/gtest.h>
@@ -280,7 +280,7 @@ TEST(averaging_cli, JsonSeriesTrimHasTheTrimKeys) {
   EXPECT_EQ(j.value("method", std::string()), "series");
   EXPECT_EQ(j.value("smoothing", std::string()), "one-sided");
   EXPECT_TRUE(j.value("converged", false));
-  // U is per wing; the paper's total is over both (ANALYSIS.md "Trim").
+  // U is per wing; the paper's total is over both (docs/theory/AVERAGING.md §7.3).
   EXPECT_NEAR(j.value("U_trim_total", 0.0), 2 * j.value("U_trim", 0.0),
               1e-12 * j.value("U_trim_total", 0.0));
   // Within 2 % of eq. 19 (the issue; measured +0.75 %).

@@ -164,9 +164,9 @@ TEST(bad_input, AcceptedHawkmothSimulatesAndWritesTheCsv) {
 }
 
 TEST(bad_input, AcceptedThinPlateOnTheTriangleBoundary) {
-  // MODEL.md: a thin plate sits exactly on the triangle-inequality boundary I_zz = I_xx + I_yy
-  // and must be accepted. The body becomes a plate in its x-y plane: izz = ixx + iyy exactly
-  // (in double arithmetic, written with 17 digits). The generated wings are plates already.
+  // docs/theory/MODEL.md §4.5: a thin plate sits exactly on the triangle-inequality boundary I_zz =
+  // I_xx + I_yy and must be accepted. The body becomes a plate in its x-y plane: izz = ixx + iyy
+  // exactly (in double arithmetic, written with 17 digits). The generated wings are plates already.
   const double ixx = 1.6000000000000001e-08, iyy = 2.0800000000000001e-07;
   char izz[40];
   std::snprintf(izz, sizeof izz, "%.17g", ixx + iyy);

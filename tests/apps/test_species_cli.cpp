@@ -3,7 +3,7 @@
 // `flapbody trim --method series`, each checked against independent figures: the generator's
 // closed forms (plugin/urdf_writer.h), the published mass, and the physics of a tethered hover
 // at the eq.-19 torque (eq. 19 neglects the flap drag torque, so the wings flap a little less
-// than predicted and lift a little less than the weight; MODEL.md, docs/HOVER.md).
+// than predicted and lift a little less than the weight; docs/theory/MODEL.md §10, docs/HOVER.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // Numerical derivatives with error estimates (averaging/core/numerical_derivative.h,
 // richardson_derivative.h): accuracy on fields with known Jacobians, the error estimate bounds
 // the true error, exact derivatives along quadratic coordinates, the analytic hook, and the
-// piecewise-smooth (O(h)) case of ANALYSIS.md.
+// piecewise-smooth (O(h)) case of docs/theory/AVERAGING.md §3.2.
 #include "averaging/core/numerical_derivative.h"
 
 #include <gtest/gtest.h>
@@ -290,7 +290,8 @@ TEST(NumericalDerivative, ValueErrorsOfTheFieldRaiseTheRoundingFloor) {
 }
 
 // Piecewise-smooth fields: a kink exactly at, or near, the evaluation point (a switching
-// surface). ANALYSIS.md: some entries converge like O(h); the estimate must show it.
+// surface). docs/theory/AVERAGING.md §3.2: some entries converge like O(h); the estimate must show
+// it.
 namespace {
 
 // One-sided derivatives 1 + 2 x (x > 0) and 2 (x < 0); on the kink the convention is their

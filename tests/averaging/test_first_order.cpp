@@ -484,9 +484,9 @@ TEST(FirstOrder, ExactPullbackOfTheSmoothedFieldApproachesTheExactValue) {
 }
 
 TEST(FirstOrder, WhereYSwitchesOneSidedAndTheExactPullbackPart) {
-  // ANALYSIS.md calls `one-sided` the exact pullback of the branch model. That holds where Y
-  // does not switch (tests above); where it does, the velocity rows differ by the crossing
-  // terms of D phi_s, while the position rows agree.
+  // docs/theory/AVERAGING.md §5.2 calls `one-sided` the exact pullback of the branch model. That
+  // holds where Y does not switch (tests above); where it does, the velocity rows differ by the
+  // crossing terms of D phi_s, while the position rows agree.
   const SwitchingControlToy toy;
   const double amplitude = 5.0, omega = 4.0;
   const fa::PeriodicInput input = fa::PeriodicInput::makeCosine(amplitude, omega);

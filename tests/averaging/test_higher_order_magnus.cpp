@@ -1,5 +1,5 @@
-// The averaging series of eq. 11 against the Magnus expansion (ANALYSIS.md "Second- and
-// third-order averaging", reference test): for x' = A(t) x with A T-periodic, the complete
+// The averaging series of eq. 11 against the Magnus expansion (docs/theory/AVERAGING.md
+// §6.2, the reference test): for x' = A(t) x with A T-periodic, the complete
 // averaging series is (1/T) log Phi(T) (Phi the monodromy matrix from t = 0), and its
 // truncations after Lambda_1, Lambda_1 + Lambda_2, Lambda_1 + Lambda_2 + Lambda_3 must have
 // errors falling like T, T^2, T^3 as the period shrinks with the shape of A(t) kept. Phi comes

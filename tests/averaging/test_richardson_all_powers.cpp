@@ -2,10 +2,10 @@
 // its use by the numerical derivatives on a switching surface (DerivativeOptions::
 // surface_coordinates, numerical_derivative.h): on paths that are smooth on each side of 0 but
 // not across, with known one-sided derivatives D+ and D-, the result is their mean (the
-// convention on a switching surface, ANALYSIS.md) with an error estimate that bounds the true
-// error, in fewer rows than the even tableau, whose O(h) convergence runs every row. Also the
-// constant stop (RichardsonOptions::constant_stop_levels): a component that does not change
-// along the path is detected from its values and stops early with derivative 0.
+// convention on a switching surface, docs/theory/AVERAGING.md §2.2) with an error estimate that
+// bounds the true error, in fewer rows than the even tableau, whose O(h) convergence runs every
+// row. Also the constant stop (RichardsonOptions::constant_stop_levels): a component that does not
+// change along the path is detected from its values and stops early with derivative 0.
 #include <gtest/gtest.h>
 
 #include <cmath>

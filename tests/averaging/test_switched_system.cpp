@@ -233,7 +233,8 @@ TEST(BranchConstructions, DefaultSmoothingFollowsThePapersRule) {
     const double n = fa::calcDefaultSmoothing(ref);
     EXPECT_NEAR(fa::calcSmoothedSign(0.02 * ref, n), 0.99, kExactTolerance);
   }
-  // ANALYSIS.md: 18.5 s for the hawkmoth, i.e. phi-dot_ref = tan(0.99 pi/2) / (0.02 * 18.5).
+  // docs/theory/AVERAGING.md §5.2 (A11): 18.5 s for the hawkmoth, i.e. phi-dot_ref = tan(0.99 pi/2)
+  // / (0.02 * 18.5).
   const double ref_hawkmoth = std::tan(0.99 * kPi / 2) / (0.02 * 18.5);
   EXPECT_NEAR(fa::calcDefaultSmoothing(ref_hawkmoth), 18.5, kExactTolerance);
   EXPECT_NEAR(ref_hawkmoth, 172.0, 0.1);

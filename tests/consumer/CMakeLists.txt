@@ -1,6 +1,6 @@
 # A downstream project: find_package(flapbody) against an install tree, built in Release.
-# The exported targets must carry -UNDEBUG (SIMBODY_ON_DEBIAN item 1); without it this
-# program crashes in realizeTopology() because Simbody's State changes layout with NDEBUG.
+# The exported targets must carry -UNDEBUG (docs/theory/SIMBODY_ON_DEBIAN.md item 1); without it
+# this program crashes in realizeTopology() because Simbody's State changes layout with NDEBUG.
 cmake_minimum_required(VERSION 3.16)
 project(flapbody_consumer LANGUAGES CXX)
 find_package(flapbody REQUIRED)

@@ -1,7 +1,7 @@
-// The check that cannot be faked (ANALYSIS.md): a small perturbation of the periodic orbit,
-// followed by a plain long simulation, evolves as Phi^k predicts. System: a forced Duffing
-// oscillator with Coulomb friction (a switch at every velocity reversal, two per period, the
-// flapping wing's stroke reversals in miniature):
+// The check that cannot be faked (docs/theory/AVERAGING.md §9.6): a small perturbation of the
+// periodic orbit, followed by a plain long simulation, evolves as Phi^k predicts. System: a forced
+// Duffing oscillator with Coulomb friction (a switch at every velocity reversal, two per period,
+// the flapping wing's stroke reversals in miniature):
 //   q'' + d q' + w0^2 q + beta q^3 + mu sign(q') = F cos t,   T = 2 pi,   g = q'.
 // The orbit by shooting, Phi by differences through the events, then 8 periods of a
 // perturbed simulation (integrated in one go, not period by period).

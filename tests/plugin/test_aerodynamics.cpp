@@ -1,5 +1,5 @@
-// The quasi-steady force element against the closed forms of MODEL.md (hover, horizontal
-// stroke plane, both wings at eta = alpha_m, phi-dot > 0, body at rest):
+// The quasi-steady force element against the closed forms of docs/theory/MODEL.md §5.7 (hover,
+// horizontal stroke plane, both wings at eta = alpha_m, phi-dot > 0, body at rest):
 //   lift = 1/2 rho C_La sin cos I_21 phi-dot^2, flap drag torque per wing
 //   = 1/4 rho C_La sin^2 I_31 phi-dot^2, dF_z/dw = -1/2 rho C_La cos^2 I_11 |phi-dot|.
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 namespace flapbody {
 namespace {
 
-// MODEL.md requires the closed-form checks to 1e-9 relative; the span quadrature itself is
-// good to 1e-10 for the I_k1 moments, which is all these three figures use.
+// docs/theory/MODEL.md §5.7: the closed-form checks hold to 1e-9 relative; the span quadrature
+// itself is good to 1e-10 for the I_k1 moments, which is all these three figures use.
 constexpr double kClosedFormRelTol = 1e-9;
 
 struct HoverProbe {

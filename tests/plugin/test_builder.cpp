@@ -1,6 +1,6 @@
 // The Simbody builder (plugin/flap_model.h): small hand-derivable URDFs written in this file,
 // built with FlapModel::build and checked against closed forms, and the axis conventions of
-// the shipped hawkmoth model (MODEL.md, "Units and frames").
+// the shipped hawkmoth model (docs/theory/MODEL.md §2).
 //
 // Sign conventions used throughout: world z up, gravity (0, 0, -g). A revolute joint about
 // +y turns x toward -z: R_y(th) = [[c, 0, s], [0, 1, 0], [-s, 0, c]], so a point at (0, 0, -l)
@@ -205,7 +205,7 @@ TEST(builder, PendulumMassMatrixGravityAndKinematics) {
     ASSERT_EQ(model.getStateNames(), (std::vector<std::string>{"pivot", "pivot_dot"}));
     const double I = kPendI[1] + kPendM * kPendL * kPendL;
     const double g = model.getGravity();
-    EXPECT_EQ(g, 9.81);  // MODEL.md default when <flapbody:environment> is absent
+    EXPECT_EQ(g, 9.81);  // docs/theory/MODEL.md §2.1 default when <flapbody:environment> is absent
     const sb::MobilizedBody& bob = bodyOf(model, "pivot");
     for (double th : {0.0, 0.3, -1.1, 2.0, 3.0}) {
       SCOPED_TRACE("theta = " + num(th));
@@ -554,7 +554,7 @@ TEST(builder, MassPropertiesInertialOriginOffsetAndRotation) {
     }
 }
 
-// ---- the hawkmoth: axis conventions of MODEL.md ------------------------------------------------
+// ---- the hawkmoth: axis conventions of docs/theory/MODEL.md §2 ---------------------------------
 
 /// The hawkmoth model, built once.
 const FlapModel& model() {
@@ -586,7 +586,8 @@ TEST(builder, HawkmothStateNamesInOrder) {
 }
 
 TEST(builder, HawkmothPositiveFlapSweepsEachWingTipForward) {
-  // MODEL.md: phi = 0 with the span along +/- y_B; positive phi sweeps that wing forward (+x_B).
+  // docs/theory/MODEL.md §2.4: phi = 0 with the span along +/- y_B; positive phi sweeps that wing
+  // forward (+x_B).
   for (const std::string side : {"left", "right"}) {
     SCOPED_TRACE(side);
     const int w = wingIndex(model(), side);
@@ -609,8 +610,8 @@ TEST(builder, HawkmothPositiveFlapSweepsEachWingTipForward) {
 }
 
 TEST(builder, HawkmothPitchRaisesTheLeadingEdgeOnTheDownstroke) {
-  // MODEL.md: eta = alpha_m on the downstroke (phi-dot > 0), pi - alpha_m on the upstroke;
-  // positive eta raises the leading edge: x_W = (cos eta, 0, sin eta) in B at phi = 0.
+  // docs/theory/MODEL.md §2.5: eta = alpha_m on the downstroke (phi-dot > 0), pi - alpha_m on the
+  // upstroke; positive eta raises the leading edge: x_W = (cos eta, 0, sin eta) in B at phi = 0.
   const double alpha_m = model().getDescription().stroke->alpha_m;
   for (const std::string side : {"left", "right"}) {
     SCOPED_TRACE(side);

@@ -32,7 +32,8 @@ const std::string kHawkmothUrdf = kSourceDir + "/urdf/hawkmoth.urdf";
 // Numbers are written with %.17g and read back by urdfdom (strtod-like): round trip exact, so
 // recovered figures differ from the closed form only by the arithmetic that recombines them.
 constexpr double kRecoverTol = 1e-10;
-// MODEL.md hawkmoth figures, compared to their printed digits (half a unit in the last one).
+// docs/theory/MODEL.md §4.6 hawkmoth figures, compared to their printed digits (half a unit in the
+// last one).
 void expectPrinted(double value, double printed, int significant_digits, const char* what) {
   const double exponent = std::floor(std::log10(std::abs(printed)));
   const double half_ulp = 0.5 * std::pow(10.0, exponent - significant_digits + 1);
@@ -217,15 +218,16 @@ TEST_F(generatorParsedHawkmoth, InertialsRecoverTheClosedForm) {
     I_y += in->iyy + in->mass * (c.x * c.x + c.z * c.z);
   }
   EXPECT_LT(relErr(I_x, md * planform.calcChordMoment(2, 1)), kRecoverTol);
-  expectPrinted(I_x, 1.39481e-7, 6, "I_x (MODEL.md)");
+  expectPrinted(I_x, 1.39481e-7, 6, "I_x (docs/theory/MODEL.md §4.6)");
   const double a = 30 * kPi / 180;
   const double I_F = I_x * std::sin(a) * std::sin(a) + (I_x + I_y) * std::cos(a) * std::cos(a);
-  expectPrinted(I_F, 1.47447e-7, 6, "I_F (MODEL.md)");
+  expectPrinted(I_F, 1.47447e-7, 6, "I_F (docs/theory/MODEL.md §4.6)");
   const auto f = flapbody::calcMorphologyFigures(morphology_);
-  expectPrinted(f.k_L, 6.6308e-4, 5, "k_L (MODEL.md)");
-  expectPrinted(f.C_La, 3.2614, 5, "C_La (MODEL.md)");
-  expectPrinted(f.hover_rate_amplitude, 172.0, 4, "sqrt(2g/k_L) (MODEL.md)");
-  expectPrinted(f.hover_amplitude_deg, 59.6, 3, "weight-support amplitude (MODEL.md)");
+  expectPrinted(f.k_L, 6.6308e-4, 5, "k_L (docs/theory/MODEL.md §4.6)");
+  expectPrinted(f.C_La, 3.2614, 5, "C_La (docs/theory/MODEL.md §4.6)");
+  expectPrinted(f.hover_rate_amplitude, 172.0, 4, "sqrt(2g/k_L) (docs/theory/MODEL.md §10)");
+  expectPrinted(f.hover_amplitude_deg, 59.6, 3,
+                "weight-support amplitude (docs/theory/MODEL.md §10)");
 }
 
 TEST(generatorUrdf, ExtensionElements) {

@@ -1,7 +1,7 @@
 // The stroke-plane angle beta and body angle chi of the generator, checked through the built
 // Simbody model (plugin/urdf_writer.h, plugin/flap_model.h): single-state blade-element loads
-// against the closed forms of MODEL.md turned into the stroke plane, and the planar base of the
-// "longitudinal" layout (axis convention of docs/MODEL_FILE.md).
+// against the closed forms of docs/theory/MODEL.md §5.7 turned into the stroke plane, and the
+// planar base of the "longitudinal" layout (axis convention of docs/MODEL_FILE.md).
 //
 // Closed form (both wings at phi = 0, eta on the branch of the stroke, body at rest, flapping
 // rate w): the wings move along the stroke plane's anterior direction a = (cos beta, 0,
@@ -28,8 +28,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const std::string kHawkmothJson =
     std::string(FLAPBODY_SOURCE_DIR) + "/urdf/morphology/hawkmoth.json";
-// MODEL.md's closed-form checks hold to 1e-9 relative (the I_k1 strip sums are good to 1e-10);
-// the drag term uses I_21 too, and rotating by beta costs only rounding.
+// The closed-form checks of docs/theory/MODEL.md §5.7 hold to 1e-9 relative (the I_k1 strip sums
+// are good to 1e-10); the drag term uses I_21 too, and rotating by beta costs only rounding.
 constexpr double kClosedFormRelTol = 1e-9;
 
 struct Probe {

@@ -20,7 +20,8 @@ constexpr double kLiftRelTol = 0.05;    // required: "within 5 % of the weight"
 TEST(Hover, TetheredHawkmothAtEq19Trim) {
   const FlapModel m = test::buildHawkmothAtEq19({"heave", "body_pitch"});
   const HoverFigures h = calcHoverFigures(m);
-  EXPECT_NEAR(h.flap_amplitude / kDeg, 59.6, 0.05) << "MODEL.md: 59.6 deg at 26.3 Hz";
+  EXPECT_NEAR(h.flap_amplitude / kDeg, 59.6, 0.05)
+      << "docs/theory/MODEL.md §10: 59.6 deg at 26.3 Hz";
   SimulationOptions o;
   o.cycles = 8;
   const SimulationResult r = simulate(m, makeInitialState(m, InitialCondition::Harmonic), o);

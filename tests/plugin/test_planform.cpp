@@ -1,5 +1,5 @@
 // Beta planform, chord moments, span quadrature, lifting-line slope and plate mass properties
-// (MODEL.md "Wing planform and mass").
+// (docs/theory/MODEL.md §4).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -21,7 +21,7 @@ using flapbody::BetaPlanform;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Hawkmoth, Hassan & Taha Part II, Appendix A (MODEL.md).
+// Hawkmoth, Hassan & Taha Part II, Appendix A (docs/theory/MODEL.md §4.6).
 constexpr double kR = 0.0519;    // m
 constexpr double kS = 9.478e-4;  // m^2
 constexpr double kR1 = 0.44;
@@ -35,7 +35,7 @@ constexpr double kAlphaM = 30.0 * kPi / 180.0;
 // Identities that hold exactly in closed form (I_k1 = 2 S R^k r_k^k, lambda/(lambda+gamma) =
 // r1_hat, ...): a few ulp of the Beta-function evaluation.
 constexpr double kClosedFormIdentityTol = 1e-12;
-// MODEL.md requirement for the span quadrature strip sum.
+// docs/theory/MODEL.md §5.5 requirement for the span quadrature strip sum.
 constexpr double kQuadratureLinearTol = 1e-10;    // I_k1
 constexpr double kQuadratureNonlinearTol = 1e-8;  // I_k2, I_k3
 // Closed form against Boost.Math's adaptive tanh-sinh, run with a 1e-13 target (its
@@ -105,7 +105,7 @@ TEST(planformBeta, HawkmothBetaParameters) {
   const double bracket = kR1 * (1 - kR1) / (kR2 * kR2 - kR1 * kR1) - 1;
   EXPECT_NEAR(p.getLambda(), kR1 * bracket, 1e-15);
   EXPECT_NEAR(p.getGamma(), (1 - kR1) * bracket, 1e-15);
-  expectPrinted(p.getLambda(), 0.8817, 4, "lambda (MODEL.md)");
+  expectPrinted(p.getLambda(), 0.8817, 4, "lambda (docs/theory/MODEL.md §4.6)");
   // The Beta chord's first moment is the Beta mean: lambda / (lambda + gamma) = r1_hat.
   EXPECT_NEAR(p.getLambda() / (p.getLambda() + p.getGamma()), kR1, kClosedFormIdentityTol);
   EXPECT_NEAR(p.getBeta(),
@@ -113,7 +113,7 @@ TEST(planformBeta, HawkmothBetaParameters) {
                   std::tgamma(p.getLambda() + p.getGamma()),
               1e-14);
   EXPECT_DOUBLE_EQ(p.getMeanChord(), kS / kR);
-  expectPrinted(p.getAspectRatio(), 2.842, 4, "AR (MODEL.md)");
+  expectPrinted(p.getAspectRatio(), 2.842, 4, "AR (docs/theory/MODEL.md §4.6)");
   // The chord integrates to the area of one wing (I_01 = 2 S).
   EXPECT_NEAR(p.calcChordMoment(0, 1) / (2 * kS), 1.0, kClosedFormIdentityTol);
   EXPECT_EQ(p.calcChord(-1e-3), 0.0);
@@ -327,7 +327,8 @@ TEST(planformQuadrature, SmallestNodeCountForHawkmoth) {
 // ---------------------------------------------------------------------------------------------
 
 TEST(planformLiftSlope, HawkmothLiftSlope) {
-  expectPrinted(flapbody::calcLiftingLineLiftSlope(2.842), 3.2614, 5, "C_La (MODEL.md)");
+  expectPrinted(flapbody::calcLiftingLineLiftSlope(2.842), 3.2614, 5,
+                "C_La (docs/theory/MODEL.md §5.4)");
   expectPrinted(flapbody::calcLiftingLineLiftSlope(hawkmoth().getAspectRatio()), 3.2614, 5,
                 "C_La at AR = R^2/S");
   // Large aspect ratio tends to the 2-D slope 2 pi.
@@ -369,8 +370,8 @@ TEST(planformPlate, HawkmothAgainstModelMd) {
   const double I_F = I_x * s * s + (I_x + I_y) * c * c;
   const double I_F_closed = I_x_closed * s * s + (I_x_closed + I_y_closed) * c * c;
   EXPECT_LT(relErr(I_F, I_F_closed), kPlateTol);
-  expectPrinted(I_x, 1.39481e-7, 6, "I_x (MODEL.md)");
-  expectPrinted(I_F, 1.47447e-7, 6, "I_F (MODEL.md)");
+  expectPrinted(I_x, 1.39481e-7, 6, "I_x (docs/theory/MODEL.md §4.6)");
+  expectPrinted(I_F, 1.47447e-7, 6, "I_F (docs/theory/MODEL.md §4.6)");
   // Product of inertia about the root: -m' (2 x0 - 1)/2 int r c^2 dr (one wing).
   const double ixy_root = m.inertia_com[3] - m.mass * cx * cy;
   EXPECT_LT(relErr(ixy_root, -md * (2 * kPitchAxis - 1) / 2 * p.calcChordMoment(1, 2) / 2),

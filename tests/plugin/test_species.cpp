@@ -1,9 +1,9 @@
 // The shipped species models (urdf/morphology/<species>.json -> urdf/<species>.urdf) against the
 // published figures their files cite (docs/MORPHOLOGY.md "Shipped models"): the vehicle mass
 // and the wingbeat frequency are the published ones exactly; the eq.-19 weight-support
-// semi-amplitude sqrt(2 g / k_L) / omega (MODEL.md) lies within kAmplitudeBand of the published
-// semi-amplitude at weight support; every source is recorded; the built model's figures
-// (plugin/hover_figures.h, from the Simbody mass matrix and the span quadrature) equal the
+// semi-amplitude sqrt(2 g / k_L) / omega (docs/theory/MODEL.md §10) lies within kAmplitudeBand of
+// the published semi-amplitude at weight support; every source is recorded; the built model's
+// figures (plugin/hover_figures.h, from the Simbody mass matrix and the span quadrature) equal the
 // generator's closed forms (plugin/urdf_writer.h, Beta functions).
 //
 // The byte-for-byte regeneration and check_urdf of every shipped URDF are in test_generator.cpp.
@@ -34,7 +34,8 @@ constexpr double kAmplitudeBand = 0.25;
 // Published masses are matched by construction (m_b = m - 2 m_w): only rounding remains.
 constexpr double kMassRelTol = 1e-12;
 // Hover figures of the built model vs the generator's closed forms: the span quadrature
-// reproduces I_21 to 1e-10 (MODEL.md), the mass matrix the plate inertia to rounding.
+// reproduces I_21 to 1e-10 (docs/theory/MODEL.md §5.5), the mass matrix the plate inertia to
+// rounding.
 constexpr double kFigureRelTol = 1e-9;
 
 struct Published {

@@ -1,4 +1,4 @@
-// Stroke reversal (MODEL.md): eta = alpha_m while phi-dot > 0 and pi - alpha_m while
+// Stroke reversal (docs/theory/MODEL.md §7): eta = alpha_m while phi-dot > 0 and pi - alpha_m while
 // phi-dot < 0, flipped exactly at the zero crossings of phi-dot, twice per cycle per wing,
 // generalized speeds continuous through a flip.
 #include <gtest/gtest.h>
