@@ -156,9 +156,7 @@ std::string writeUrdf(const Morphology& m) {
   u.line(0, "<robot name=\"" + escapeAttribute(m.name) +
                 "\" xmlns:flapbody=\"https://flapbody.github.io/urdf-extension/1\">");
   u.sources(1, m, "");
-  u.comment(1,
-            "Derived figures (MODEL.md \"Wing planform and mass\"; SI units; \"both\" = both "
-            "wings):");
+  u.comment(1, "Derived figures (docs/theory/MODEL.md §4; SI units; \"both\" = both wings):");
   u.comment(1, "Beta chord: lambda = " + num(f.lambda) + ", gamma = " + num(f.gamma) +
                    ", beta = B(lambda, gamma) = " + num(f.beta) + ", c_bar = S/R = " +
                    num(f.mean_chord_m) + " m, AR = R^2/S = " + num(f.aspect_ratio));

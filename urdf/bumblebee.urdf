@@ -3,7 +3,7 @@
 <!-- Do not edit by hand: edit the morphology JSON and regenerate. -->
 <robot name="bumblebee" xmlns:flapbody="https://flapbody.github.io/urdf-extension/1">
   <!-- source (model): Bumblebee Bombus terrestris, the hovering model of Sun and Xiong 2005, Dynamic flight stability of a hovering bumblebee, J. Exp. Biol. 208, 447-459 (morphology and kinematics of bee BB01 of Dudley and Ellington 1990, Mechanics of forward flight in bumblebees I. Kinematics and morphology, J. Exp. Biol. 148, 19-52). VERIFIED in this repository's sources: the wingbeat period 6.4 ms and the three longitudinal hover modes of Sun and Xiong 2005 (summary). The values marked 'as used by Sun and Xiong 2005 (not re-checked)' are the widely reproduced BB01 figures, quoted from memory of that paper and not checked against its table here: treat them as assumptions until checked. -->
-  <!-- Derived figures (MODEL.md "Wing planform and mass"; SI units; "both" = both wings): -->
+  <!-- Derived figures (docs/theory/MODEL.md §4; SI units; "both" = both wings): -->
   <!-- Beta chord: lambda = 1.4723557692307672, gamma = 1.5324519230769209, beta = B(lambda, gamma) = 0.39135917708905404, c_bar = S/R = 0.0040099999999999997 m, AR = R^2/S = 3.2917705735660845 -->
   <!-- chord moments I_kl = 2 int_0^R r^k c^l dr (both): I_11 = 6.8472835199999981e-07 m^3, I_21 = 5.5798373664000009e-09 m^4, I_31 = 5.1101340537990116e-11 m^5, I_02 = 4.5932489471008623e-07 m^3, I_12 = 2.9406706748381693e-09 m^4, I_03 = 2.0752389946831875e-09 m^4 -->
   <!-- wing mass m_w = 9.9999999999999995e-07 kg (each), m' = m_w/S = 0.01889216353056752 kg/m^2, r_cg = I_11/(2S) = R r1_hat = 0.0064679999999999981 m -->

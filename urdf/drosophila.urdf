@@ -3,7 +3,7 @@
 <!-- Do not edit by hand: edit the morphology JSON and regenerate. -->
 <robot name="drosophila" xmlns:flapbody="https://flapbody.github.io/urdf-extension/1">
   <!-- source (model): Fruit fly Drosophila melanogaster (wild type Canton S): body mass, wing length, wing area, stroke amplitude and frequency from Barton, Ayer, Heymann, Maughan, Lehmann and Vigoreaux 2005, Flight muscle properties and aerodynamic performance of Drosophila expressing a flightin transgene, J. Exp. Biol. 208, 549-560, Table 3 (wt, N = 10; measured at maximum locomotor capacity in a virtual-reality flight simulator, tethered, flight force 1.36 +- 0.24 body weights). Values not in that table are assumptions, each stated with its reason. -->
-  <!-- Derived figures (MODEL.md "Wing planform and mass"; SI units; "both" = both wings): -->
+  <!-- Derived figures (docs/theory/MODEL.md §4; SI units; "both" = both wings): -->
   <!-- Beta chord: lambda = 1.4654088050314451, gamma = 1.4654088050314451, beta = B(lambda, gamma) = 0.41760499241227944, c_bar = S/R = 0.00082987551867219915 m, AR = R^2/S = 2.9040499999999998 -->
   <!-- chord moments I_kl = 2 int_0^R r^k c^l dr (both): I_11 = 4.8199999999999995e-09 m^3, I_21 = 7.285680639999998e-12 m^4, I_31 = 1.2340214513599998e-14 m^5, I_02 = 3.5614840710358246e-09 m^3, I_12 = 4.2915883055981683e-12 m^4, I_03 = 3.2919724410414707e-12 m^4 -->
   <!-- wing mass m_w = 5.4999999999999996e-09 kg (each), m' = m_w/S = 0.0027499999999999998 kg/m^2, r_cg = I_11/(2S) = R r1_hat = 0.0012049999999999999 m -->

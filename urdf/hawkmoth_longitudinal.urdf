@@ -3,7 +3,7 @@
 <!-- Do not edit by hand: edit the morphology JSON and regenerate. -->
 <robot name="hawkmoth_longitudinal" xmlns:flapbody="https://flapbody.github.io/urdf-extension/1">
   <!-- source (model): Hassan, A. M. and Taha, H. E., Multi-Body Formulation of Flapping Wing Dynamics, Part II: Trim and Stability Analysis, Appendix A: Hawkmoth Morphological Parameters (after Sun, Wang and Xiong 2007 and Ellington 1984); longitudinal variant with the forward DOF (planar base x, z, theta) for the classic longitudinal hover modes (u, w, q, theta) of Sun, Wang and Xiong 2007 and Wu and Sun 2012 -->
-  <!-- Derived figures (MODEL.md "Wing planform and mass"; SI units; "both" = both wings): -->
+  <!-- Derived figures (docs/theory/MODEL.md §4; SI units; "both" = both wings): -->
   <!-- Beta chord: lambda = 0.88174337092349886, gamma = 1.1222188357208167, beta = B(lambda, gamma) = 1.0200634029017666, c_bar = S/R = 0.018262042389210021 m, AR = R^2/S = 2.8419603291833724 -->
   <!-- chord moments I_kl = 2 int_0^R r^k c^l dr (both): I_11 = 4.3287921600000023e-05 m^3, I_21 = 1.4073432113475008e-06 m^4, I_31 = 5.2569362889912702e-08 m^5, I_02 = 3.6347927260104958e-05 m^3, I_12 = 7.173005235462382e-07 m^4, I_03 = 7.3484138743393512e-07 m^4 -->
   <!-- wing mass m_w = 9.3936000000000003e-05 kg (each), m' = m_w/S = 0.099109516775691076 kg/m^2, r_cg = I_11/(2S) = R r1_hat = 0.022836000000000013 m -->
