@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Full precision, as MODEL.md requires; -0 is written as 0.
+// Full precision, as docs/theory/MODEL.md §4.4 requires; -0 is written as 0.
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v + 0.0);
@@ -158,9 +158,7 @@ std::string writeUrdf(const Morphology& m) {
   u.line(0, "<robot name=\"" + escapeAttribute(m.name) +
                 "\" xmlns:flapbody=\"" + std::string(kExtensionNamespace) + "\">");
   u.sources(1, m, "");
-  u.comment(1,
-            "Derived figures (MODEL.md \"Wing planform and mass\"; SI units; \"both\" = both "
-            "wings):");
+  u.comment(1, "Derived figures (docs/theory/MODEL.md §4; SI units; \"both\" = both wings):");
   u.comment(1, "Beta chord: lambda = " + num(f.lambda) + ", gamma = " + num(f.gamma) +
                    ", beta = B(lambda, gamma) = " + num(f.beta) + ", c_bar = S/R = " +
                    num(f.mean_chord_m) + " m, AR = R^2/S = " + num(f.aspect_ratio));
