@@ -3,7 +3,7 @@
 <!-- Do not edit by hand: edit the morphology JSON and regenerate. -->
 <robot name="hawkmoth" xmlns:flapbody="https://flapbody.github.io/urdf-extension/1">
   <!-- source (model): Hassan, A. M. and Taha, H. E., Multi-Body Formulation of Flapping Wing Dynamics, Part II: Trim and Stability Analysis, Appendix A: Hawkmoth Morphological Parameters (after Sun, Wang and Xiong 2007 and Ellington 1984) -->
-  <!-- Derived figures (MODEL.md "Wing planform and mass"; SI units; "both" = both wings): -->
+  <!-- Derived figures (docs/theory/MODEL.md §4; SI units; "both" = both wings): -->
   <!-- Beta chord: lambda = 0.88174337092349886, gamma = 1.1222188357208167, beta = B(lambda, gamma) = 1.0200634029017666, c_bar = S/R = 0.018262042389210021 m, AR = R^2/S = 2.8419603291833724 -->
   <!-- chord moments I_kl = 2 int_0^R r^k c^l dr (both): I_11 = 4.3287921600000023e-05 m^3, I_21 = 1.4073432113475008e-06 m^4, I_31 = 5.2569362889912702e-08 m^5, I_02 = 3.6347927260104958e-05 m^3, I_12 = 7.173005235462382e-07 m^4, I_03 = 7.3484138743393512e-07 m^4 -->
   <!-- wing mass m_w = 9.3936000000000003e-05 kg (each), m' = m_w/S = 0.099109516775691076 kg/m^2, r_cg = I_11/(2S) = R r1_hat = 0.022836000000000013 m -->
@@ -61,7 +61,7 @@
     <!-- source wing.area_m2: S = 947.8 mm^2 (one wing), App. A; the paper's c_bar = 18.3 mm is replaced by S/R = 18.262 mm so that the planform has area S exactly -->
     <!-- source wing.length_m: R = 51.9 mm, Hassan & Taha Part II, App. A -->
     <!-- source wing.mass_fraction: one wing = 5.7 % of the body mass, Wu, Zhang and Sun 2009 (J. Exp. Biol. 212, 3313-3329), as used in App. A; uniform areal density -->
-    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (MODEL.md default); the paper does not state its hinge line -->
+    <!-- source wing.pitch_axis: assumption: pitch axis at the quarter chord (docs/theory/MODEL.md §4.3 default); the paper does not state its hinge line -->
     <!-- source wing.r1_hat: App. A (Ellington 1984 method of moments) -->
     <!-- source wing.r2_hat: App. A (Ellington 1984 method of moments) -->
     <inertial>
@@ -94,13 +94,13 @@
     </inertial>
   </link>
 
-  <!-- source environment: MODEL.md defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
+  <!-- source environment: docs/theory/MODEL.md §2.1 defaults: g = 9.81 m/s^2, sea-level air density 1.225 kg/m^3 -->
   <flapbody:environment gravity="9.8100000000000005" air_density="1.2250000000000001"/>
   <!-- source stroke.alpha_m_deg: alpha_m = 30 deg, App. A -->
   <!-- source stroke.amplitude_deg: measured flapping amplitude Phi = 60.5 deg, App. A (informative: the trim torque sets the simulated amplitude) -->
   <!-- source stroke.frequency_hz: f = 26.3 Hz, App. A -->
   <flapbody:stroke frequency="26.300000000000001" alpha_m_deg="30" actuated="flap_left flap_right"/>
-  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (MODEL.md, Taha et al.) -->
+  <!-- source aero: C_La not given: extended lifting line C_La = pi AR / (1 + sqrt((pi AR / (2 pi))^2 + 1)) (docs/theory/MODEL.md §5.4, Taha et al.) -->
   <flapbody:wing name="left" link="wing_left" flap_joint="flap_left" pitch_joint="wing_pitch_left" length="0.051900000000000002" area="nan" r1_hat="0.44" r2_hat="0.52500000000000002" pitch_axis="0.25"/>
   <flapbody:wing name="right" link="wing_right" flap_joint="flap_right" pitch_joint="wing_pitch_right" length="0.051900000000000002" area="0.00094780000000000005" r1_hat="0.44" r2_hat="0.52500000000000002" pitch_axis="0.25"/>
 </robot>
