@@ -18,6 +18,10 @@ option(FLAPBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLAPBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # Reliability builds, each in its own build folder (docs/FUZZING.md); both default OFF.
 option(FLAPBODY_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan everywhere)" OFF)
+# The Python package (python/): on when pybind11 and Debian's python3 are found. The interpreter
+# is /usr/bin/python3 unless Python_EXECUTABLE is given: another python3 may come first on PATH
+# and lack numpy, and the module must be built for the interpreter that runs the tests.
+option(FLAPBODY_BUILD_PYTHON "Build the Python module flapbody (python/; needs pybind11-dev)" ON)
 option(FLAPBODY_SANITIZE
        "ASan + UBSan build of the plugin, averaging and periodic tests only (no bench, apps tests)"
        OFF)
@@ -56,6 +60,9 @@ add_subdirectory(plugin)
 add_subdirectory(averaging)
 add_subdirectory(periodic)
 add_subdirectory(apps)
+if(FLAPBODY_BUILD_PYTHON AND NOT FLAPBODY_SANITIZE AND NOT FLAPBODY_FUZZ)
+  include(cmake/python.cmake)
+endif()
 
 if(FLAPBODY_BUILD_TESTS)
   enable_testing()

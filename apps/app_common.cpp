@@ -13,7 +13,21 @@
 
 namespace flapbody::app {
 
-void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+namespace {
+thread_local CommandCapture* tls_capture = nullptr;
+}
+
+CommandCapture* currentCapture() { return tls_capture; }
+ScopedCapture::ScopedCapture(CommandCapture& c) : previous_(tls_capture) { tls_capture = &c; }
+ScopedCapture::~ScopedCapture() { tls_capture = previous_; }
+
+void printJson(const nlohmann::json& j) {
+  if (tls_capture) {
+    tls_capture->json = j;
+    return;
+  }
+  std::cout << j.dump(2) << std::endl;
+}
 
 void writeHoverFiguresJson(nlohmann::json& j, const HoverFigures& h, double frequency) {
   j["I_11"] = h.I_11;
@@ -34,6 +48,10 @@ void writeHoverFiguresJson(nlohmann::json& j, const HoverFigures& h, double freq
 
 void Progress::update(double done, double total) {
   const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;
+  if (tls_capture) {  // every update, so that an in-process caller can interrupt promptly
+    if (tls_capture->progress) tls_capture->progress(what_ + ": " + std::to_string(pct) + " %");
+    return;
+  }
   if (pct == last_percent_) return;
   if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() < 1.0)
     return;
@@ -47,7 +65,7 @@ void Progress::update(double done, double total) {
 }
 
 void Progress::finish() {
-  if (::isatty(STDERR_FILENO) && last_percent_ >= 0) std::cerr << "\n";
+  if (!tls_capture && ::isatty(STDERR_FILENO) && last_percent_ >= 0) std::cerr << "\n";
 }
 
 FlapModel loadModel(const std::string& path, const BuildOptions& options) {

@@ -5,17 +5,45 @@
 #include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 
 #include "apps/output_file.h"
 #include "plugin/flap_model.h"
 #include "plugin/hover_figures.h"
+#include "plugin/simulation.h"
 
 namespace flapbody::app {
 
-/// Prints JSON to stdout (2-space indent, full double precision).
+/// Prints JSON to stdout (2-space indent, full double precision), or hands it to this
+/// thread's CommandCapture when one is installed.
 void printJson(const nlohmann::json& j);
+
+/// A subcommand run in-process (the Python module, python/): while a ScopedCapture is alive on
+/// a thread, the commands on that thread give their --json document, their simulation and
+/// their progress lines to it instead of stdout and stderr. The command's code path is the
+/// CLI's, so the document is the bytes `--json` prints, parsed.
+///   CommandCapture c;  c.progress = [](const std::string& line) { ... };  // may throw
+///   { ScopedCapture scope(c); app.parse(args); }  // c.json, c.simulation
+struct CommandCapture {
+  std::optional<nlohmann::json> json;
+  std::optional<SimulationResult> simulation;  ///< `simulate`: the time histories
+  /// Every progress update ("simulate: 42 %", "orbit: ..."); throwing interrupts the command.
+  std::function<void(const std::string&)> progress;
+};
+/// This thread's capture, or nullptr.
+CommandCapture* currentCapture();
+class ScopedCapture {
+ public:
+  explicit ScopedCapture(CommandCapture& c);
+  ~ScopedCapture();
+  ScopedCapture(const ScopedCapture&) = delete;
+  ScopedCapture& operator=(const ScopedCapture&) = delete;
+
+ private:
+  CommandCapture* previous_;
+};
 
 /// The hover figures of eq. 19 (chord moments, I_F, k_L, stroke, U_trim_eq19) as JSON keys of
 /// j, shared by `flapbody info` and the report's model section. frequency: the stroke's [Hz].

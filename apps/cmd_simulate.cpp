@@ -101,7 +101,7 @@ void run(const SimulateOptions& o) {
   Progress progress("simulate");
   so.progress = [&](double t, double t_end) { progress.update(t, t_end); };
   const auto t_start = std::chrono::steady_clock::now();
-  const SimulationResult r = simulate(model, s0, so);
+  SimulationResult r = simulate(model, s0, so);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
@@ -138,6 +138,7 @@ void run(const SimulateOptions& o) {
   for (const auto& c : r.cycles) j["per_cycle"].push_back(cycleJson(c));
   if (!o.out.empty()) j["out"] = o.out;
   if (o.json) {
+    if (CommandCapture* c = currentCapture()) c->simulation = std::move(r);
     printJson(j);
     return;
   }

@@ -15,19 +15,13 @@
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
 #include "apps/sweep_journal.h"
+#include "apps/sweep_plan.h"
 #include "apps/sweep_runner.h"
 #include "plugin/model_error.h"
 
 namespace flapbody::app {
 
 namespace {
-
-struct SweepCli : AveragingCliOptions {
-  std::string param, out, shard;
-  double from = NAN, to = NAN;
-  int steps = 0, jobs = 1;
-  bool resume = false, floquet = false;
-};
 
 struct Shard {
   int k = 1, m = 1;  ///< this is shard k of m (1-based); point i belongs to it if i % m == k - 1
@@ -168,19 +162,7 @@ std::string formatStatusRow(const nlohmann::json& j) {
 void run(const SweepCli& o) {
   checkRange(o);
   const Shard shard = parseShard(o.shard);
-
-  SweepPlan plan;
-  plan.model = readSweepModel(o.model);
-  plan.parameter = &findSweepParameter(plan.model, o.param);
-  checkSweepDomain(*plan.parameter, o.from, "--from");
-  checkSweepDomain(*plan.parameter, o.to, "--to");
-  plan.from = o.from;
-  plan.to = o.to;
-  plan.steps = o.steps;
-  plan.settings = toSettings(o);
-  plan.floquet = o.floquet;
-  checkSettings(o, plan);
-  plan.identity = makeSweepIdentity(plan);
+  const SweepPlan plan = makeSweepPlan(o);
 
   // The journal: read (resume) and opened before any point is computed, so that a bad --out
   // fails at once and leaves nothing.
@@ -272,8 +254,27 @@ void run(const SweepCli& o) {
 
 }  // namespace
 
-void registerSweep(CLI::App& app) {
-  auto o = std::make_shared<SweepCli>();
+void checkSweepRange(const SweepCli& o) { checkRange(o); }
+
+SweepPlan makeSweepPlan(const SweepCli& o) {
+  checkRange(o);
+  SweepPlan plan;
+  plan.model = readSweepModel(o.model);
+  plan.parameter = &findSweepParameter(plan.model, o.param);
+  checkSweepDomain(*plan.parameter, o.from, "--from");
+  checkSweepDomain(*plan.parameter, o.to, "--to");
+  plan.from = o.from;
+  plan.to = o.to;
+  plan.steps = o.steps;
+  plan.settings = toSettings(o);
+  plan.floquet = o.floquet;
+  checkSettings(o, plan);
+  plan.identity = makeSweepIdentity(plan);
+  return plan;
+}
+
+CLI::App* addSweepCommand(CLI::App& app, SweepCli& options) {
+  SweepCli* o = &options;
   CLI::App* sub = app.add_subcommand(
       "sweep", "Trim and averaged stability over a range of one parameter (JSON Lines journal)");
   addAveragingOptions(sub, *o, true);
@@ -292,7 +293,12 @@ void registerSweep(CLI::App& app) {
                   "K/M: compute only points i with i mod M = K - 1 (independent batch jobs)");
   sub->add_flag("--floquet", o->floquet,
                 "also solve the hover periodic orbit and its Floquet multipliers per point");
-  sub->callback([o] { run(*o); });
+  return sub;
+}
+
+void registerSweep(CLI::App& app) {
+  auto o = std::make_shared<SweepCli>();
+  addSweepCommand(app, *o)->callback([o] { run(*o); });
 }
 
 }  // namespace flapbody::app

@@ -25,7 +25,13 @@ void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
 }
 
 std::function<void(const std::string&)> stderrProgress() {
-  return [](const std::string& line) { std::cerr << "flapbody: " << line << std::endl; };
+  return [](const std::string& line) {
+    if (CommandCapture* c = currentCapture()) {
+      if (c->progress) c->progress(line);
+      return;
+    }
+    std::cerr << "flapbody: " << line << std::endl;
+  };
 }
 
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,

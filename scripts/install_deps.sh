@@ -9,6 +9,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package (python/)
+  python3-dask python3-distributed                      # flapbody.sweep on Dask
   clang libclang-rt-14-dev  # libFuzzer and clang's ASan/UBSan runtimes (scripts/run_fuzz.sh)
 )
 missing=()

@@ -1,0 +1,12 @@
+# Finds Debian's python3 and pybind11 for python/, and adds it when both are there.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  message(STATUS "flapbody: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+  add_subdirectory(python)
+else()
+  message(STATUS "flapbody: no pybind11 (pybind11-dev): the Python module is not built")
+endif()
