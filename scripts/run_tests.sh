@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Every test: install dependencies, build, run the GoogleTest suite through ctest; then the
-# plugin, averaging and periodic tests under ASan + UBSan and a 60 s run of each fuzz target,
-# each in its own build folder (docs/FUZZING.md).
+# Every test: install dependencies, build, run the GoogleTest suite and the Python tests (ctest
+# python.pytest: /usr/bin/python3 -m pytest python/tests, PYTHONPATH=build/python) through
+# ctest; then the plugin, averaging and periodic tests under ASan + UBSan and a 60 s run of
+# each fuzz target, each in its own build folder (docs/FUZZING.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh

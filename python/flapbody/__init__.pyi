@@ -29,7 +29,10 @@ class TrimResult(Result):
     """flapbody trim --json."""
     U_trim: float
     U_trim_eq19: float
+    operating_point: np.ndarray
+    state: list[str]
     residual: np.ndarray
+    residual_error: np.ndarray
     epsilon: np.ndarray
 
 class StabilityResult(Result):

@@ -79,9 +79,9 @@ class Result:
 
 
 class TrimResult(Result):
-    """``flapbody trim --json``: U_trim per actuated joint, the averaged equilibrium ``state``
-    (a dict by coordinate), ``residual``,
-    ``epsilon``."""
+    """``flapbody trim --json``: ``U_trim`` per actuated joint, the averaged equilibrium
+    ``operating_point`` (values in the order of the names ``state``), the trim ``residual``
+    (+ ``residual_error``), the flap excursion ``epsilon``."""
 
 
 class StabilityResult(Result):

@@ -27,20 +27,24 @@ from . import _args
 from . import _flapbody
 
 _ANALYSES = ("stability", "floquet")
-_plans = {}  # per process (a Dask worker keeps its plans between tasks): args -> SweepPlan
+# Per worker process, the plans of the sweeps it has run points of, so that a task does not
+# read and check the model again; keyed by the arguments and the model file's size and time
+# (a changed file is a new plan; the driver also checks each line's identity).
+_plans = {}
 
 
-def _plan(args):
-    key = tuple(args)
-    plan = _plans.get(key)
-    if plan is None:
-        plan = _plans[key] = _flapbody.SweepPlan(list(args))
-    return plan
+def _plan_key(args):
+    st = os.stat(args[1])
+    return (tuple(args), st.st_size, st.st_mtime_ns)
 
 
 def evaluate_point(args, index):
     """The journal line of point ``index`` of the sweep ``flapbody <args>`` (a Dask task)."""
-    return _plan(args).point(index)
+    key = _plan_key(args)
+    plan = _plans.get(key)
+    if plan is None:
+        plan = _plans[key] = _flapbody.SweepPlan(list(args))
+    return plan.point(index)
 
 
 def _range(values):
@@ -141,7 +145,7 @@ def sweep(model, param, values, analyses=("stability",), client=None, journal="s
     start, stop, steps, vals = _range(values)
     args = _sweep_args(model, param, start, stop, steps, analyses, method, smoothing, n, U, at)
     try:
-        plan = _plan(args)
+        plan = _flapbody.SweepPlan(args)
     except ValueError as e:
         raise _parameter_error(e, param) from None
     _check_spacing(vals, plan.values)

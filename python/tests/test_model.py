@@ -52,3 +52,11 @@ def test_orbit_equals_the_command(hawkmoth):
     o = hawkmoth.orbit(steps=100)
     assert o.to_dict() == cli_json("orbit", HAWKMOTH, "--steps", "100")
     assert o.x0.shape == (len(hawkmoth.state_names),)
+
+
+def test_convergence_equals_the_command(hawkmoth):
+    c = hawkmoth.convergence(omega_factors=[3], compare="series", steps=100)
+    assert c.to_dict() == cli_json("convergence", HAWKMOTH, "--omega-factors", "3", "--compare",
+                                   "series", "--steps", "100")
+    row = c.rows[0]
+    assert row["omega_factor"] == 3 and {m["order"] for m in row["averaging"]} == {1, 2, 3}
