@@ -105,8 +105,9 @@ void run(const SimulateOptions& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
-  std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
-            << std::setprecision(3) << wall << " s wall time\n";
+  if (!currentCapture())  // in-process callers have the steps and reversals in the JSON
+    std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
+              << std::setprecision(3) << wall << " s wall time\n";
   if (!o.out.empty()) writeOutputFile(o.out, [&](std::ostream& out) { writeCsv(out, r); });
 
   const double U_used = model.getInput(model.getDefaultState()).amplitude;

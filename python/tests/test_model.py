@@ -60,3 +60,12 @@ def test_convergence_equals_the_command(hawkmoth):
                                    "series", "--steps", "100")
     row = c.rows[0]
     assert row["omega_factor"] == 3 and {m["order"] for m in row["averaging"]} == {1, 2, 3}
+
+
+def test_threads_run_analyses_side_by_side_with_the_serial_results(hawkmoth):
+    from concurrent.futures import ThreadPoolExecutor
+    serial = hawkmoth.stability(method="series").to_dict()
+    with ThreadPoolExecutor(2) as pool:
+        results = list(pool.map(lambda _: hawkmoth.stability(method="series").to_dict(),
+                                range(2)))
+    assert results == [serial, serial]
