@@ -2,7 +2,7 @@
 # library, so every result is the command's own computation; the pure-Python part
 # (flapbody/) is copied next to it, so that PYTHONPATH=<build>/python makes `import flapbody`
 # work from the build tree. Tests: python/tests (pytest, registered with ctest).
-pybind11_add_module(_flapbody MODULE
+pybind11_add_module(_flapbody MODULE NO_EXTRAS  # no LTO: the link stays short on 2 cores
   src/module.cpp src/command_runner.cpp src/json_to_python.cpp src/simulation_arrays.cpp
   src/generate.cpp src/sweep_points.cpp)
 target_link_libraries(_flapbody PRIVATE flapbody_cli)
