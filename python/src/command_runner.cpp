@@ -18,24 +18,26 @@ namespace {
 // that code catching std::exception on the way (a sweep point, a comparison) lets it pass.
 struct Interrupted {};
 
-void registerCommands(CLI::App& app) {
-  app.require_subcommand(1);
-  app::registerGenerate(app);
-  app::registerInfo(app);
-  app::registerSimulate(app);
-  app::registerTrim(app);
-  app::registerStability(app);
-  app::registerOrbit(app);
-  app::registerFloquet(app);
-  app::registerConvergence(app);
-  app::registerSweep(app);
+// Only the subcommand asked for: the other subcommands' options would be built for nothing.
+void registerCommand(CLI::App& app, const std::string& name) {
+  static const std::pair<const char*, void (*)(CLI::App&)> kCommands[] = {
+      {"generate", app::registerGenerate},   {"info", app::registerInfo},
+      {"simulate", app::registerSimulate},   {"trim", app::registerTrim},
+      {"stability", app::registerStability}, {"orbit", app::registerOrbit},
+      {"floquet", app::registerFloquet},     {"convergence", app::registerConvergence},
+      {"sweep", app::registerSweep}};
+  for (const auto& [command, add] : kCommands)
+    if (name == command) return add(app);
+  throw std::invalid_argument("unknown command '" + name + "'");
 }
 
 }  // namespace
 
 CommandOutput runCommand(const std::vector<std::string>& args, py::object progress) {
+  if (args.empty()) throw std::invalid_argument("no command");
   CLI::App app{"flapbody"};
-  registerCommands(app);
+  app.require_subcommand(1);
+  registerCommand(app, args.front());
   app::CommandCapture capture;
   // The Python error (KeyboardInterrupt, the callback's own) raised at a progress point.
   auto pending = std::make_shared<std::optional<py::error_already_set>>();
