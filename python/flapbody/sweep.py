@@ -126,6 +126,24 @@ def _compute(args, plan, pending, client, append, progress):
             progress(f"sweep: {done}/{total} points")
 
 
+def _open_journal(journal, resume, identity, steps, progress):
+    """({index: line} already in the journal, its writer), or ({}, None) without a journal.
+    The writer closes the file when it is dropped (the end of the sweep call)."""
+    if journal is None:
+        return {}, None
+    journal = os.fspath(journal)
+    exists = os.path.exists(journal)
+    if exists and not resume:
+        raise FileExistsError(f"journal={journal!r}: exists; resume=True continues it, "
+                              f"delete it to start over")
+    lines, keep = {}, 0
+    if exists:
+        lines, keep, dropped = _flapbody.read_journal(journal, json.dumps(identity), steps)
+        if dropped and progress:
+            progress(f"sweep: {journal}: dropping a truncated last line ({dropped} bytes)")
+    return lines, _flapbody.JournalWriter(journal, resume, keep)
+
+
 def sweep(model, param, values, analyses=("stability",), client=None, journal="sweep.jsonl",
           resume=False, method=None, smoothing=None, n=None, U=None, at=None, progress=None):
     """Sweeps one parameter (``flapbody sweep``) with each point a task.
@@ -150,20 +168,7 @@ def sweep(model, param, values, analyses=("stability",), client=None, journal="s
         raise _parameter_error(e, param) from None
     _check_spacing(vals, plan.values)
     identity = plan.identity
-    lines = {}
-    writer = None
-    if journal is not None:
-        journal = os.fspath(journal)
-        exists = os.path.exists(journal)
-        if exists and not resume:
-            raise FileExistsError(f"journal={journal!r}: exists; resume=True continues it, "
-                                  f"delete it to start over")
-        keep = 0
-        if exists:
-            lines, keep, dropped = _flapbody.read_journal(journal, json.dumps(identity), steps)
-            if dropped and progress:
-                progress(f"sweep: {journal}: dropping a truncated last line ({dropped} bytes)")
-        writer = _flapbody.JournalWriter(journal, resume, keep)
+    lines, writer = _open_journal(journal, resume, identity, steps, progress)
     pending = [i for i in range(steps) if i not in lines]
 
     def append(index, line):
@@ -173,7 +178,6 @@ def sweep(model, param, values, analyses=("stability",), client=None, journal="s
         lines[index] = line
 
     _compute(args, plan, pending, client, append, progress)
-    del writer  # closes the journal
     return table([lines[i] for i in sorted(lines)])
 
 
