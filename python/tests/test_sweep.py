@@ -131,3 +131,15 @@ def test_bad_sweep_arguments(tmp_path):
         flapbody.sweep(HAWKMOTH, PARAM, VALUES, analyses=["bode"], journal=None)
     with pytest.raises(FileNotFoundError, match="model="):
         flapbody.sweep("no/such.urdf", PARAM, VALUES, journal=None)
+
+
+def test_floquet_analysis_lines_equal_the_commands(tmp_path):
+    cli_path, py_path = str(tmp_path / "cli.jsonl"), str(tmp_path / "py.jsonl")
+    cli("sweep", HAWKMOTH, "--param", PARAM, "--from", "25", "--to", "35", "--steps", "2",
+        "--method", "series", "--floquet", "--out", cli_path)
+    t = flapbody.sweep(HAWKMOTH, PARAM, [25, 35], analyses=["stability", "floquet"],
+                       journal=py_path, method="series")
+    assert sorted_lines(py_path) == sorted_lines(cli_path)
+    lines = flapbody.read_journal(py_path)
+    np.testing.assert_array_equal(t["leading_modulus"],
+                                  [d["floquet"]["leading_modulus"] for d in lines])
