@@ -21,6 +21,7 @@ from .results import (ConvergenceResult, FloquetResult, OrbitResult, Result, Sim
                       StabilityResult, TrimResult)
 from .sweep import read_journal, sweep, table
 
+ModelError.__module__ = ShootingError.__module__ = "flapbody"  # as users import and catch them
 __version__ = "0.1.0"
 __all__ = ["Model", "generate", "sweep", "read_journal", "table", "ModelError", "ShootingError", "Result",
            "SimulationResult", "TrimResult", "StabilityResult", "OrbitResult", "FloquetResult",

@@ -87,3 +87,14 @@ def test_ctrl_c_interrupts_a_long_call(hawkmoth):
         hawkmoth.simulate(cycles=2000, samples_per_cycle=10)
     timer.cancel()
     assert time.monotonic() - start < 20  # 2000 cycles take minutes: it stopped early
+
+
+def test_an_orbit_that_does_not_converge_is_a_shooting_error_with_the_commands_message(
+        hawkmoth):
+    # A tolerance below the residual's rounding floor: the Newton step vanishes first.
+    r = cli("orbit", HAWKMOTH, "--accuracy", "1e-20", "--steps", "50", check=False)
+    assert r.returncode == 1
+    with pytest.raises(flapbody.ShootingError) as e:
+        hawkmoth.orbit(accuracy=1e-20, steps=50)
+    assert isinstance(e.value, RuntimeError)
+    assert r.stderr.strip().splitlines()[-1] == "flapbody: error: " + str(e.value)
