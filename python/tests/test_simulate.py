@@ -38,3 +38,14 @@ def test_q_and_u_are_the_position_and_velocity_columns(hawkmoth):
     assert np.shares_memory(sim.q, sim.x) and np.array_equal(sim.u, sim.x[:, nq:])
     # lift is the ground-z component of the wing force (plugin/quasi_steady_aero.h)
     np.testing.assert_array_equal(sim.lift, sim.force[:, :, 2])
+
+
+def test_tethered_at_the_eq19_torque_equals_the_command(hawkmoth):
+    sim = hawkmoth.simulate(cycles=0.5, U="eq19", fix=["heave", "body_pitch"],
+                            samples_per_cycle=20, init="rest")
+    assert sim.to_dict() == cli_json("simulate", HAWKMOTH, "--cycles", "0.5", "--U", "eq19",
+                                     "--fix", "heave", "--fix", "body_pitch",
+                                     "--samples-per-cycle", "20", "--init", "rest")
+    assert sim.to_dict()["fixed"] == ["heave", "body_pitch"]
+    # held at q = 0: the fixed joints leave the state
+    assert "heave" not in sim.state_names and sim.x.shape[1] == len(sim.state_names)
