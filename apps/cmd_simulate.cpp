@@ -130,12 +130,13 @@ void run(const SimulateOptions& o) {
   Progress progress("simulate");
   so.progress = [&](double t, double t_end) { progress.update(t, t_end); };
   const auto t_start = std::chrono::steady_clock::now();
-  const SimulationResult r = simulate(model, s0, so);
+  SimulationResult r = simulate(model, s0, so);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
-  std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
-            << std::setprecision(3) << wall << " s wall time\n";
+  if (!currentCapture())  // in-process callers have the steps and reversals in the JSON
+    std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
+              << std::setprecision(3) << wall << " s wall time\n";
   if (!o.out.empty()) writeOutputFile(o.out, [&](std::ostream& out) { writeCsv(out, r); });
 
   const double U_used = model.getInput(model.getDefaultState()).amplitude;
@@ -167,6 +168,7 @@ void run(const SimulateOptions& o) {
   for (const auto& c : r.cycles) j["per_cycle"].push_back(cycleJson(c));
   if (!o.out.empty()) j["out"] = o.out;
   if (o.json) {
+    if (CommandCapture* c = currentCapture()) c->simulation = std::move(r);
     printJson(j);
     return;
   }
