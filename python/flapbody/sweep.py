@@ -207,7 +207,9 @@ def table(lines):
         ok = d["status"] == "ok"
         row["index"], row["value"], row["status"] = d["index"], d["value"], d["status"]
         row["error"] = d.get("error", "")
-        row["U_trim"] = d["U_trim"] if ok else math.nan
+        # A sweep at a given U (--U) evaluates instead of trimming: its U is under evaluated_at.
+        given = d.get("evaluated_at", {}).get("U", math.nan)
+        row["U_trim"] = d.get("U_trim", given) if ok else math.nan
         row["max_real_eigenvalue"] = (max(e[0] for e in d["eigenvalues"])
                                       if ok and d["eigenvalues"] else math.nan)
         row["verdict"] = d.get("verdict", "")
