@@ -15,7 +15,7 @@ namespace flapbody {
 inline std::string formatNumber(double v) {
   char buf[40];
   // A whole number reads as itself ("200", not "2e+02", which %.1g would give).
-  if (v == static_cast<double>(static_cast<long long>(v)) && std::abs(v) < 1e15) {
+  if (std::abs(v) < 1e15 && v == std::trunc(v)) {
     std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
     return buf;
   }
