@@ -6,3 +6,6 @@ target_link_libraries(flapbody PRIVATE flapbody_plugin flapbody_averaging_core
                       $<TARGET_NAME_IF_EXISTS:flapbody_periodic_adapter>
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS flapbody RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+include(${PROJECT_SOURCE_DIR}/cmake/viewer_assets.cmake)
+target_sources(flapbody PRIVATE ${FLAPBODY_VIEWER_ASSETS_CPP})

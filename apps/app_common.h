@@ -56,5 +56,6 @@ void registerFloquet(CLI::App& app);
 void registerConvergence(CLI::App& app);
 void registerReport(CLI::App& app);
 void registerSweep(CLI::App& app);
+void registerView(CLI::App& app);
 
 }  // namespace flapbody::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   flapbody::app::registerConvergence(app);
   flapbody::app::registerReport(app);
   flapbody::app::registerSweep(app);
+  flapbody::app::registerView(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

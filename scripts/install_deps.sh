@@ -10,11 +10,15 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   clang libclang-rt-14-dev  # libFuzzer and clang's ASan/UBSan runtimes (scripts/run_fuzz.sh)
+  chromium                  # the viewer's browser test (docs/VIEW.md)
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# node and npm fetch and bundle three.js for the viewer (docs/VIEW.md); any install will do
+# (Debian's nodejs + npm, or a nodejs that ships npm).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then missing+=(nodejs npm); fi
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install_deps: all ${#packages[@]} packages present" >&2
   exit 0

@@ -55,6 +55,7 @@ if(TARGET flapbody_periodic_adapter)
   flapbody_add_tests(periodic_adapter flapbody::periodic_adapter flapbody::averaging_adapter
                      nlohmann_json::nlohmann_json)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_tests.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 endif()
