@@ -1,7 +1,8 @@
 // flapbody report MODEL -o DIR [--quick] [--jobs J] [--at NAME=VALUE...] [--no-figures]
 //   [--no-sweeps] [--python EXE] [--figures-script PATH] [--json]: the report a researcher
 // reads (apps/report_run.h): DIR/report.html, DIR/report.md, DIR/report.json (every number),
-// the figures DIR/*.png and *.svg (scripts/report_figures.py, from DIR/report_figures_data.json).
+// the figures DIR/*.png and *.svg (scripts/report_figures.py, from DIR/report_figures_data.json),
+// the 3-D view DIR/viewer/ with its still DIR/viewer_first_frame.png (apps/report_viewer.h).
 // The folder is checked before the computation; nothing is written unless the computation
 // succeeded; each file is replaced atomically. Figures are optional (a warning, never a failure).
 #include <sys/stat.h>
@@ -15,6 +16,7 @@
 #include "apps/report_figures.h"
 #include "apps/report_render.h"
 #include "apps/report_run.h"
+#include "apps/report_viewer.h"
 #include "plugin/model_description.h"
 
 namespace flapbody::app {
@@ -96,6 +98,11 @@ void run(ReportCli& c) {
   data.json["settings"]["versions"]["matplotlib"] =
       figs.matplotlib_version.empty() ? "-" : figs.matplotlib_version;
 
+  if (data.viewer) {
+    std::cerr << "report: 3-D view" << std::endl;
+    data.json["viewer"] = report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
+    data.json["timings_seconds"]["viewer_write"] = data.json["viewer"]["seconds"];
+  }
   const report::Document doc = report::buildReportDocument(data.json, figs.drawn, figs.warning);
   writeOutputFile(c.out + "/report.json", [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });
   writeOutputFile(c.out + "/report.md", [&](std::ostream& s) { s << report::renderMarkdown(doc); });
@@ -104,6 +111,7 @@ void run(ReportCli& c) {
   nlohmann::json summary;
   summary["out"] = c.out;
   summary["files"] = {"report.html", "report.md", "report.json", "report_figures_data.json"};
+  if (data.json.contains("viewer")) summary["files"].push_back("viewer/index.html");
   summary["figures"] = figs.drawn;
   summary["figure_warning"] = figs.warning;
   summary["not_available"] = data.json["not_available"];

@@ -45,6 +45,16 @@ void Document::figure(const std::string& base_name, const std::string& caption) 
   blocks_.push_back(b);
 }
 
+void Document::embed(const std::string& href, const std::string& still_png,
+                     const std::string& caption) {
+  Block b;
+  b.kind = Block::Kind::Embed;
+  b.href = href;
+  b.figure = still_png;
+  b.text = caption;
+  blocks_.push_back(b);
+}
+
 void Document::list(const std::vector<std::string>& items) {
   Block b;
   b.kind = Block::Kind::List;
@@ -122,6 +132,12 @@ std::string renderHtml(const Document& doc) {
           << escapeHtml(b.figure) << ".svg\" alt=\"" << escapeHtml(b.text) << "\"></a><figcaption>"
           << escapeHtml(b.text) << "</figcaption></figure>\n";
         break;
+      case Block::Kind::Embed:
+        o << "<figure><iframe src=\"" << escapeHtml(b.href) << "\" title=\"" << escapeHtml(b.text)
+          << "\" style=\"width:100%;height:600px;border:1px solid #ccd\"></iframe><figcaption>"
+          << escapeHtml(b.text) << " <a href=\"" << escapeHtml(b.href)
+          << "\">Open the viewer on its own page.</a></figcaption></figure>\n";
+        break;
       case Block::Kind::List:
         o << "<ul>\n";
         for (const auto& r : b.rows) o << "<li>" << escapeHtml(r.at(0)) << "</li>\n";
@@ -160,6 +176,11 @@ std::string renderMarkdown(const Document& doc) {
         break;
       case Block::Kind::Figure:
         o << "![" << escapeCell(b.text) << "](" << b.figure << ".png)\n\n*" << b.text << "*\n\n";
+        break;
+      case Block::Kind::Embed:
+        if (!b.figure.empty())
+          o << "[![" << escapeCell(b.text) << "](" << b.figure << ")](" << b.href << ")\n\n";
+        o << "*" << b.text << "* [Open the viewer](" << b.href << ").\n\n";
         break;
       case Block::Kind::List:
         for (const auto& r : b.rows) o << "- " << r.at(0) << "\n";

@@ -19,11 +19,12 @@
 namespace flapbody::app::report {
 
 struct Block {
-  enum class Kind { Heading, Paragraph, Table, Preformatted, Figure, List };
+  enum class Kind { Heading, Paragraph, Table, Preformatted, Figure, List, Embed };
   Kind kind = Kind::Paragraph;
   int level = 2;                               ///< heading level (1..4)
   std::string text;                            ///< heading, paragraph, pre text; figure caption
   std::string figure;                          ///< figure base name (files figure.svg / .png)
+  std::string href;                            ///< embedded page (Embed); figure: its still
   std::vector<std::string> header;             ///< table header
   std::vector<std::vector<std::string>> rows;  ///< table rows; list items in rows[i][0]
 };
@@ -38,6 +39,9 @@ class Document {
   void preformatted(const std::string& text);
   void figure(const std::string& base_name, const std::string& caption);
   void list(const std::vector<std::string>& items);
+  /// A page shown inline (HTML: an iframe) with a still image for Markdown (still_png; empty:
+  /// a link only).
+  void embed(const std::string& href, const std::string& still_png, const std::string& caption);
 
   const std::string& title() const { return title_; }
   const std::vector<Block>& blocks() const { return blocks_; }
@@ -48,9 +52,10 @@ class Document {
 };
 
 /// A self-contained HTML5 page (inline CSS); figures as <img src="NAME.svg"> with a link to
-/// the PNG.
+/// the PNG; embedded pages as an <iframe>.
 std::string renderHtml(const Document& doc);
-/// GitHub-flavoured Markdown; figures as ![caption](NAME.png).
+/// GitHub-flavoured Markdown; figures as ![caption](NAME.png); embedded pages as their still
+/// image linking to the page.
 std::string renderMarkdown(const Document& doc);
 
 /// x with `digits` significant digits (0: shortest round-trip form); "nan"/"inf" spelled out.

@@ -4,8 +4,33 @@
 #include <stdexcept>
 
 #include "apps/periodic_options.h"
+#include "periodic/adapter/orbit_motion.h"
 
 namespace flapbody::app::report {
+
+namespace {
+
+// The viewer's motions reuse the orbit and the Floquet analysis just computed: one period
+// sampled, and the leading-mode run (10 periods), 40 frames per wingbeat as `flapbody view`.
+void addViewer(FloquetSection& s, const FlapModel& model, const std::string& path, OrbitRun& r,
+               const periodic::HoverFloquet& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    auto c = std::make_shared<ViewerContent>();
+    c->model = path;
+    c->geometry = calcViewGeometry(model);
+    c->weight = model.getTotalMass() * model.getGravity();
+    c->motions.push_back(periodic::sampleOrbitMotion(*r.map, r.orbit, c->geometry, 40));
+    c->motions.push_back(
+        periodic::runAlongLeadingMode(*r.map, r.orbit, f.analysis, c->geometry, 10, 0.3, 40));
+    s.viewer = c;
+  } catch (const std::exception& e) {
+    s.viewer_note = e.what();
+  }
+  s.viewer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
 
 FloquetSection calcFloquetSection(const FlapModel& model, const std::string& path, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -20,6 +45,7 @@ FloquetSection calcFloquetSection(const FlapModel& model, const std::string& pat
   s.json.update(floquetJson(f, r.orbit, model.getStructure()));
   s.json["model"] = path;
   s.json["U_guess_source"] = r.U_guess_source;
+  addViewer(s, model, path, r, f);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.json["seconds"] = s.seconds;
   return s;

@@ -12,9 +12,11 @@
 //   AlphaSweep s = calcFloquetAlphaSweep(description, grid, jobs, progress);
 #include <nlohmann/json.hpp>
 #include <string>
+#include <memory>
 #include <vector>
 
 #include "apps/report_sweep.h"
+#include "apps/view_output.h"
 #include "plugin/flap_model.h"
 
 namespace flapbody::app::report {
@@ -22,6 +24,12 @@ namespace flapbody::app::report {
 struct FloquetSection {
   nlohmann::json json;
   double seconds = 0;
+  /// The 3-D view of the orbit and of ten periods along its leading mode (apps/view_output.h),
+  /// null when the mode run failed (viewer_note says why); viewer_seconds is its share of
+  /// `seconds`.
+  std::shared_ptr<const ViewerContent> viewer;
+  std::string viewer_note;
+  double viewer_seconds = 0;
 };
 
 /// Throws (ShootingError, SwitchedFlowError, ...) when the orbit cannot be found.

@@ -74,6 +74,16 @@ class Writer {
   const std::string& warning_;
 };
 
+void viewerSection(Document& d, const json& v) {
+  d.heading(2, "3-D view");
+  std::string caption = "The hover orbit and the run along its leading Floquet mode";
+  for (const auto& m : v["motions"])
+    if (m["name"] == "leading mode") caption = "The hover orbit and " + m["description"].get<std::string>();
+  caption += ". Play, scrub, change the speed, drag to orbit, wheel to zoom (docs/VIEW.md).";
+  if (v.contains("still_note")) caption += " (" + v["still_note"].get<std::string>() + ".)";
+  d.embed(v["page"].get<std::string>(), v["still"].get<std::string>(), caption);
+}
+
 void modelSection(Document& d, const json& m) {
   d.heading(2, "Model");
   std::vector<std::vector<std::string>> rows = {
@@ -431,6 +441,7 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
     d.paragraph("Not in this report:");
     d.list(items);
   }
+  if (report.contains("viewer")) viewerSection(d, report["viewer"]);
   modelSection(d, m);
   trimSection(d, report["trim"]);
   stabilitySection(d, report["stability"]);

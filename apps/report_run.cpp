@@ -230,6 +230,10 @@ ReportData calcReport(const ReportOptions& o,
         {"mean_flap", fj["mean_flap"]},
         {"flap_amplitude", fj["flap_amplitude"]}};
     timings["floquet"] = f.seconds;
+    timings["viewer_motion"] = f.viewer_seconds;
+    out.viewer = f.viewer;
+    if (!f.viewer)
+      j["not_available"].push_back({{"section", "3-D view"}, {"reason", f.viewer_note}});
     nlohmann::json r;
     r["method"] = "floquet";
     r["label"] = "Floquet (periodic orbit)";

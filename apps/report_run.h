@@ -17,9 +17,12 @@
 //   not_available                        sections this build cannot compute, with the reason
 //   settings, timings
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "apps/view_output.h"
 
 namespace flapbody::app::report {
 
@@ -49,6 +52,7 @@ void applyQuick(ReportOptions& o);
 struct ReportData {
   nlohmann::json json;         ///< the report's numbers
   nlohmann::json figure_data;  ///< what the figures plot
+  std::shared_ptr<const ViewerContent> viewer;  ///< the 3-D view (null without the orbit)
 };
 
 /// The whole computation; `progress(what)` is told each section as it starts.

@@ -159,6 +159,33 @@ void checkEveryFigureIsAValidImage(const QuickReport& q) {
   }
 }
 
+// The 3-D view: the folder beside the report, embedded in the HTML, linked from the Markdown
+// with its still, under the size target, and playing the leading mode of the report's Floquet
+// analysis.
+void checkViewerIsEmbedded(const QuickReport& q) {
+  ASSERT_TRUE(q.report.contains("viewer")) << q.report["not_available"].dump();
+  for (const char* f : {"index.html", "viewer.js", "three.min.js", "motion.js"})
+    EXPECT_TRUE(fs::is_regular_file(q.dir + "/viewer/" + f)) << f;
+  EXPECT_LT(q.report["viewer"]["bytes"].get<double>(), 5e6);
+  std::string text = flapbody::test::readFile(q.dir + "/viewer/motion.js");
+  const std::string prefix = "window.FLAPBODY_MOTION = ";
+  ASSERT_EQ(text.rfind(prefix, 0), 0u);
+  const json m = json::parse(text.substr(prefix.size(), text.rfind(';') - prefix.size()));
+  ASSERT_EQ(m["motions"].size(), 2u);
+  EXPECT_EQ(m["motions"][0]["name"], "orbit");
+  const json& mu = m["motions"][1]["multiplier"];
+  EXPECT_NEAR(std::hypot(mu[0].get<double>(), mu[1].get<double>()),
+              q.report["floquet"]["leading_modulus"].get<double>(), 1e-12);
+  const std::string html = flapbody::test::readFile(q.dir + "/report.html");
+  const std::string md = flapbody::test::readFile(q.dir + "/report.md");
+  EXPECT_NE(html.find("<iframe src=\"viewer/index.html\""), std::string::npos);
+  EXPECT_NE(md.find("](viewer/index.html)"), std::string::npos);
+  if (!haveMatplotlib()) return;
+  EXPECT_EQ(q.report["viewer"]["still"], "viewer_first_frame.png");
+  expectValidPng(q.dir + "/viewer_first_frame.png");
+  EXPECT_NE(md.find("(viewer_first_frame.png)"), std::string::npos);
+}
+
 void checkNumbersEqualThoseOfTheCommands(const QuickReport& q) {
   const std::string m = flapbody::test::quoteShell(kHawkmoth);
 
@@ -323,6 +350,10 @@ TEST(test_report_Hawkmoth, QuickReportFilesFiguresAndNumbers) {
   {
     SCOPED_TRACE("EveryFigureIsAValidImage");
     checkEveryFigureIsAValidImage(q);
+  }
+  {
+    SCOPED_TRACE("ViewerIsEmbedded");
+    checkViewerIsEmbedded(q);
   }
   {
     SCOPED_TRACE("NumbersEqualThoseOfTheCommands");
