@@ -111,7 +111,7 @@ def draw(ax, data, motion, t):
     ax.set_ylim(c[1] - 0.8 * L, c[1] + 0.8 * L)
     ax.set_zlim(c[2] - 0.8 * L, c[2] + 0.8 * L)
     ax.set_box_aspect((1, 1, 1), zoom=1.3)
-    ax.view_init(elev=22, azim=-55)
+    ax.view_init(elev=32, azim=-56)
     ax.set_axis_off()
     n = (t - motion["frames"]["time"][0]) / motion["period"]
     ax.set_title(f"{g['model']}: {motion['name']}, wingbeat {int(n) + 1}, t/T = {n % 1:.2f}",

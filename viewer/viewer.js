@@ -25,7 +25,7 @@
   scene.background = new THREE.Color(0xf4f5f7);
   const camera = new THREE.PerspectiveCamera(35, 1, L * 0.01, L * 200);
   camera.up.set(0, 0, 1);
-  camera.position.set(1.5 * L, -1.9 * L, 0.9 * L);
+  camera.position.set(1.3 * L, -1.9 * L, 1.3 * L);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.set(0, 0, 0);
   controls.update();

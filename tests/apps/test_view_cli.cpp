@@ -4,6 +4,7 @@
 // input: a message naming the option and value, exit status 1, nothing written.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -60,6 +61,30 @@ TEST(ViewCli, SimulationFolderHoldsEveryFrameAndReversal) {
     EXPECT_NE(html.find(std::string("<script src=\"") + s), std::string::npos) << s;
 }
 
+bool haveMatplotlib() {
+  return std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
+}
+
+// --gif: one wingbeat of the orbit at the default slow motion (2 s per wingbeat, 20 frames per
+// second) is a 40-frame GIF; counted from the file's image descriptors by Pillow.
+TEST(ViewCli, GifOfTheOrbitHasOneFramePerTwentiethOfASecond) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  const std::string dir = scratch();
+  const auto r = runCommand(kExe,
+                            "view " + quoteShell(kModel) + " --no-mode -o " +
+                                quoteShell(dir + "/v") + " --gif " + quoteShell(dir + "/hover.gif"),
+                            dir + "/run", 300);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(readFile(dir + "/hover.gif").substr(0, 6), "GIF89a");
+  const auto n = runCommand("/usr/bin/python3",
+                            "-c " + quoteShell("from PIL import Image; print(Image.open('" + dir +
+                                               "/hover.gif').n_frames)"),
+                            dir + "/count", 60);
+  EXPECT_EQ(n.out, "40\n");
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no partial file left
+    EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
+}
+
 TEST(ViewCli, BadInputIsRefusedAndNothingIsWritten) {
   const std::string dir = scratch();
   const std::string file = dir + "/a_file";
@@ -73,6 +98,8 @@ TEST(ViewCli, BadInputIsRefusedAndNothingIsWritten) {
       {"--simulate --cycles -1 -o " + quoteShell(dir + "/v"), "--cycles must be > 0"},
       {"-o " + quoteShell(file), "exists and is not a folder"},
       {"--fix body_pitch -o " + quoteShell(dir + "/v"), "--fix needs --simulate"},
+      {"--gif " + quoteShell(dir + "/no/such/folder/a.gif") + " -o " + quoteShell(dir + "/v"),
+       "--gif"},
   };
   for (const auto& c : cases) {
     const auto r = runCommand(kExe, "view " + quoteShell(kModel) + " " + c.args, dir + "/run", 120);
