@@ -1,5 +1,6 @@
 #include "apps/report_document.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -46,13 +47,34 @@ void Document::figure(const std::string& base_name, const std::string& caption) 
 }
 
 void Document::embed(const std::string& href, const std::string& still_png,
-                     const std::string& caption) {
+                     const std::string& caption, const std::string& side_figure,
+                     const std::string& side_caption) {
   Block b;
   b.kind = Block::Kind::Embed;
   b.href = href;
   b.figure = still_png;
   b.text = caption;
+  b.side_figure = side_figure;
+  b.side_caption = side_caption;
   blocks_.push_back(b);
+}
+
+void Document::contents() {
+  Block b;
+  b.kind = Block::Kind::Contents;
+  blocks_.push_back(b);
+}
+
+std::string headingAnchor(const std::string& text) {
+  std::string a;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_')
+      a += static_cast<char>(std::tolower(u));
+    else if (c == ' ')
+      a += '-';
+  }
+  return a;
 }
 
 void Document::list(const std::vector<std::string>& items) {
@@ -109,6 +131,45 @@ const char* kCss =
     "pre{background:#f6f6f6;padding:0.5em;overflow-x:auto}"
     "figure{margin:1em 0}figure img{max-width:100%}figcaption{font-size:90%;color:#333}";
 
+std::vector<std::string> level2Headings(const Document& doc) {
+  std::vector<std::string> h;
+  for (const Block& b : doc.blocks())
+    if (b.kind == Block::Kind::Heading && b.level == 2) h.push_back(b.text);
+  return h;
+}
+
+// The page in an iframe, and the side figure beside it where the window is wide enough.
+void renderHtmlEmbed(std::ostream& o, const Block& b) {
+  const bool side = !b.side_figure.empty();
+  if (side) o << "<div style=\"display:flex;flex-wrap:wrap;gap:1em;align-items:flex-start\">";
+  o << "<figure" << (side ? " style=\"flex:3 1 32em\"" : "") << "><iframe src=\""
+    << escapeHtml(b.href) << "\" title=\"" << escapeHtml(b.text)
+    << "\" style=\"width:100%;height:560px;border:1px solid #ccd\"></iframe><figcaption>"
+    << escapeHtml(b.text) << " <a href=\"" << escapeHtml(b.href)
+    << "\">Open the viewer on its own page.</a></figcaption></figure>";
+  if (side)
+    o << "<figure style=\"flex:2 1 20em\"><a href=\"" << escapeHtml(b.side_figure)
+      << ".png\"><img src=\"" << escapeHtml(b.side_figure) << ".svg\" alt=\""
+      << escapeHtml(b.side_caption) << "\"></a><figcaption>" << escapeHtml(b.side_caption)
+      << "</figcaption></figure></div>";
+  o << "\n";
+}
+
+// The still linked to the page, and the side figure in the second column of a one-row table.
+void renderMarkdownEmbed(std::ostream& o, const Block& b) {
+  const std::string still =
+      b.figure.empty() ? "[Open the viewer](" + b.href + ")"
+                       : "[![" + escapeCell(b.text) + "](" + b.figure + ")](" + b.href + ")";
+  if (b.side_figure.empty()) {
+    o << still << "\n\n";
+  } else {
+    o << "| | |\n|---|---|\n| " << still << " | ![" << escapeCell(b.side_caption) << "]("
+      << b.side_figure << ".png) |\n\n";
+    o << "*" << b.side_caption << "*\n\n";
+  }
+  o << "*" << b.text << "* [Open the viewer](" << b.href << ").\n\n";
+}
+
 }  // namespace
 
 std::string renderHtml(const Document& doc) {
@@ -119,7 +180,14 @@ std::string renderHtml(const Document& doc) {
   for (const Block& b : doc.blocks()) {
     switch (b.kind) {
       case Block::Kind::Heading:
-        o << "<h" << b.level + 0 << ">" << escapeHtml(b.text) << "</h" << b.level << ">\n";
+        o << "<h" << b.level << " id=\"" << headingAnchor(b.text) << "\">" << escapeHtml(b.text)
+          << "</h" << b.level << ">\n";
+        break;
+      case Block::Kind::Contents:
+        o << "<nav><ul>\n";
+        for (const std::string& h : level2Headings(doc))
+          o << "<li><a href=\"#" << headingAnchor(h) << "\">" << escapeHtml(h) << "</a></li>\n";
+        o << "</ul></nav>\n";
         break;
       case Block::Kind::Paragraph:
         o << "<p>" << escapeHtml(b.text) << "</p>\n";
@@ -133,10 +201,7 @@ std::string renderHtml(const Document& doc) {
           << escapeHtml(b.text) << "</figcaption></figure>\n";
         break;
       case Block::Kind::Embed:
-        o << "<figure><iframe src=\"" << escapeHtml(b.href) << "\" title=\"" << escapeHtml(b.text)
-          << "\" style=\"width:100%;height:600px;border:1px solid #ccd\"></iframe><figcaption>"
-          << escapeHtml(b.text) << " <a href=\"" << escapeHtml(b.href)
-          << "\">Open the viewer on its own page.</a></figcaption></figure>\n";
+        renderHtmlEmbed(o, b);
         break;
       case Block::Kind::List:
         o << "<ul>\n";
@@ -178,9 +243,12 @@ std::string renderMarkdown(const Document& doc) {
         o << "![" << escapeCell(b.text) << "](" << b.figure << ".png)\n\n*" << b.text << "*\n\n";
         break;
       case Block::Kind::Embed:
-        if (!b.figure.empty())
-          o << "[![" << escapeCell(b.text) << "](" << b.figure << ")](" << b.href << ")\n\n";
-        o << "*" << b.text << "* [Open the viewer](" << b.href << ").\n\n";
+        renderMarkdownEmbed(o, b);
+        break;
+      case Block::Kind::Contents:
+        for (const std::string& h : level2Headings(doc))
+          o << "- [" << h << "](#" << headingAnchor(h) << ")\n";
+        o << "\n";
         break;
       case Block::Kind::List:
         for (const auto& r : b.rows) o << "- " << r.at(0) << "\n";

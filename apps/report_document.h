@@ -19,12 +19,13 @@
 namespace flapbody::app::report {
 
 struct Block {
-  enum class Kind { Heading, Paragraph, Table, Preformatted, Figure, List, Embed };
+  enum class Kind { Heading, Paragraph, Table, Preformatted, Figure, List, Embed, Contents };
   Kind kind = Kind::Paragraph;
   int level = 2;                               ///< heading level (1..4)
   std::string text;                            ///< heading, paragraph, pre text; figure caption
   std::string figure;                          ///< figure base name (files figure.svg / .png)
   std::string href;                            ///< embedded page (Embed); figure: its still
+  std::string side_figure, side_caption;       ///< Embed: a figure shown beside it (optional)
   std::vector<std::string> header;             ///< table header
   std::vector<std::vector<std::string>> rows;  ///< table rows; list items in rows[i][0]
 };
@@ -41,7 +42,10 @@ class Document {
   void list(const std::vector<std::string>& items);
   /// A page shown inline (HTML: an iframe) with a still image for Markdown (still_png; empty:
   /// a link only).
-  void embed(const std::string& href, const std::string& still_png, const std::string& caption);
+  void embed(const std::string& href, const std::string& still_png, const std::string& caption,
+             const std::string& side_figure = "", const std::string& side_caption = "");
+  /// A table of contents: links to every level-2 heading of the document.
+  void contents();
 
   const std::string& title() const { return title_; }
   const std::vector<Block>& blocks() const { return blocks_; }
@@ -52,11 +56,16 @@ class Document {
 };
 
 /// A self-contained HTML5 page (inline CSS); figures as <img src="NAME.svg"> with a link to
-/// the PNG; embedded pages as an <iframe>.
+/// the PNG; embedded pages as an <iframe> (with the side figure beside it); headings carry ids
+/// (headingAnchor) for the contents' links.
 std::string renderHtml(const Document& doc);
 /// GitHub-flavoured Markdown; figures as ![caption](NAME.png); embedded pages as their still
 /// image linking to the page.
 std::string renderMarkdown(const Document& doc);
+
+/// The anchor of a heading as GitHub spells it: lower case, spaces to '-', only letters,
+/// digits, '-' and '_' kept ("3-D view" -> "3-d-view"). Both renderers link to it.
+std::string headingAnchor(const std::string& text);
 
 /// x with `digits` significant digits (0: shortest round-trip form); "nan"/"inf" spelled out.
 std::string formatNumber(double x, int digits = 6);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "apps/report_summary.h"
+
 namespace flapbody::app::report {
 
 const std::vector<std::string>& reportFigureNames() {
@@ -73,16 +75,6 @@ class Writer {
   const std::vector<std::string>& drawn_;
   const std::string& warning_;
 };
-
-void viewerSection(Document& d, const json& v) {
-  d.heading(2, "3-D view");
-  std::string caption = "The hover orbit and the run along its leading Floquet mode";
-  for (const auto& m : v["motions"])
-    if (m["name"] == "leading mode") caption = "The hover orbit and " + m["description"].get<std::string>();
-  caption += ". Play, scrub, change the speed, drag to orbit, wheel to zoom (docs/VIEW.md).";
-  if (v.contains("still_note")) caption += " (" + v["still_note"].get<std::string>() + ".)";
-  d.embed(v["page"].get<std::string>(), v["still"].get<std::string>(), caption);
-}
 
 void modelSection(Document& d, const json& m) {
   d.heading(2, "Model");
@@ -424,15 +416,9 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
   const json& m = report["model"];
   Document d("flapbody report: " + m["name"].get<std::string>());
   Writer w(d, drawn, figure_warning);
-  std::string verdicts;
-  for (const auto& r : report["comparison"]["rows"])
-    verdicts += (verdicts.empty() ? "" : "; ") + r["label"].get<std::string>() + ": " +
-                r["verdict"].get<std::string>();
   d.paragraph(
       "Trim and stability of hover after Hassan & Taha, Multi-Body Formulation of "
-      "Flapping Wing Dynamics, Part II. Every number on this page is in report.json. "
-      "Hover stability by method: " +
-      verdicts + ".");
+      "Flapping Wing Dynamics, Part II. Every number on this page is in report.json.");
   if (!figure_warning.empty()) d.paragraph("Warning: " + figure_warning);
   if (!report["not_available"].empty()) {
     std::vector<std::string> items;
@@ -441,16 +427,17 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
     d.paragraph("Not in this report:");
     d.list(items);
   }
-  if (report.contains("viewer")) viewerSection(d, report["viewer"]);
+  summarySection(d, report, drawn);
   modelSection(d, m);
   trimSection(d, report["trim"]);
   stabilitySection(d, report["stability"]);
   higherOrderSection(d, report["stability"]);
   if (report.contains("floquet")) floquetSection(d, report["floquet"]);
   comparisonSection(d, report["comparison"]);
-  w.figure("figure3_eigenvalues",
-           "Figure 3: eigenvalues of the averaged systems on the s-plane (the smoothed series "
-           "lies far to the left: see the multiplier plane).");
+  if (!report.contains("viewer"))  // else it stands beside the 3-D view at the top
+    w.figure("figure3_eigenvalues",
+             "Figure 3: eigenvalues of the averaged systems on the s-plane (the smoothed series "
+             "lies far to the left: see the multiplier plane).");
   w.figure("figure3_multipliers",
            "Figure 3 in the multiplier plane: exp(lambda T) of each averaged system, with the "
            "unit circle.");

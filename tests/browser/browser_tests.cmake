@@ -1,10 +1,10 @@
-# The viewer in headless Chromium (tests/browser/run_viewer_test.sh): registered when chromium
-# and node are found (scripts/install_deps.sh installs both); screenshots in
-# <build>/tests/browser/<mode>/.
+# The viewer and the report's first screen in headless Chromium (tests/browser/run_viewer_test.sh),
+# registered when chromium and node are found (scripts/install_deps.sh installs both);
+# screenshots in <build>/tests/browser/<mode>/.
 find_program(FLAPBODY_CHROMIUM NAMES chromium chromium-browser)
 find_program(FLAPBODY_TEST_NODE NAMES node nodejs)
 if(FLAPBODY_CHROMIUM AND FLAPBODY_TEST_NODE)
-  foreach(mode orbit simulate)
+  foreach(mode orbit simulate report)
     add_test(NAME browser.viewer_${mode}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/run_viewer_test.sh $<TARGET_FILE:flapbody>
                      ${FLAPBODY_CHROMIUM} ${FLAPBODY_TEST_NODE}

@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
-# The viewer's browser test (tests/browser/viewer_test.js) on a folder flapbody writes now.
+# The browser tests on what flapbody writes now: the viewer (tests/browser/viewer_test.js) and
+# the report's first screen (tests/browser/report_page_test.js).
 # usage: run_viewer_test.sh FLAPBODY CHROMIUM NODE OUT_DIR MODE
 #   MODE orbit:    `flapbody view MODEL` (hover orbit + ten periods along the leading mode)
 #   MODE simulate: `flapbody view MODEL --simulate --cycles 2` (reversals between frames)
+#   MODE report:   `flapbody report MODEL --quick --no-sweeps` (about 30 s)
 # The screenshots stay in OUT_DIR (the test's artefacts).
 set -euo pipefail
 exe=$1 chromium=$2 node=$3 out=$4 mode=$5
 here=$(cd "$(dirname "$0")" && pwd)
 model="$here/../../urdf/hawkmoth.urdf"
-rm -rf "$out/viewer"
+rm -rf "$out/viewer" "$out/report"
 mkdir -p "$out"
-if [ "$mode" = orbit ]; then
+if [ "$mode" = report ]; then
+  "$exe" report "$model" -o "$out/report" --quick --no-sweeps --json > "$out/report.json"
+  exec "$node" "$here/report_page_test.js" "$chromium" "$out/report" "$out"
+elif [ "$mode" = orbit ]; then
   "$exe" view "$model" -o "$out/viewer" --periods 10 --json > "$out/view.json"
   motions=2 tolerance=1e-9
 else
