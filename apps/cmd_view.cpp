@@ -138,6 +138,9 @@ void run(const ViewCli& o) {
   if (o.frames < 2 || o.frames > 1000)
     throw std::invalid_argument("--frames-per-period " + std::to_string(o.frames) +
                                 ": must be 2..1000");
+  if (!(o.mode_size > 0 && o.mode_size <= 10))
+    throw std::invalid_argument("--mode-size " + std::to_string(o.mode_size) +
+                                ": must lie in (0, 10]");
   if (o.periods < 1 || o.periods > 100)
     throw std::invalid_argument("--periods " + std::to_string(o.periods) + ": must be 1..100");
   if (!o.gif.empty()) checkOutputPath("--gif", o.gif);

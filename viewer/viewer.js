@@ -180,7 +180,7 @@
       arrows[k].setLength(Math.max(len, 1e-6), Math.min(0.12 * L, 0.5 * len), Math.min(0.06 * L, 0.25 * len));
     });
     const n = (time - t0) / T;
-    const branches = fr.branches[i].map((b, k) => G.wings[k].name + (b > 0 ? ' down' : ' up')).join(', ');
+    const branches = fr.branches[i].map((b, k) => ' &middot; ' + G.wings[k].name + (b > 0 ? ' down' : ' up')).join(',');
     let growth = '';
     if (m.multiplier) {
       const mod = Math.hypot(m.multiplier[0], m.multiplier[1]);
@@ -188,7 +188,7 @@
     }
     follow();
     info.innerHTML = `<b>${D.geometry.model}</b> (${D.model}): ${m.description}<br>` +
-      `t = ${(1e3 * time).toFixed(2)} ms &middot; wingbeat ${Math.floor(n) + 1}, t/T = ${(n % 1).toFixed(3)} &middot; ${branches}${growth}`;
+      `t = ${(1e3 * time).toFixed(2)} ms &middot; wingbeat ${Math.floor(n) + 1}, t/T = ${(n % 1).toFixed(3)}${branches}${growth}`;
   }
 
   function resize() {

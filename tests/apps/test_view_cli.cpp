@@ -95,6 +95,7 @@ TEST(ViewCli, BadInputIsRefusedAndNothingIsWritten) {
       {"--orbit --simulate -o " + quoteShell(dir + "/v"), "--orbit and --simulate"},
       {"--periods 0 -o " + quoteShell(dir + "/v"), "--periods 0"},
       {"--frames-per-period 1 -o " + quoteShell(dir + "/v"), "--frames-per-period 1"},
+      {"--mode-size -0.5 -o " + quoteShell(dir + "/v"), "--mode-size"},
       {"--simulate --cycles -1 -o " + quoteShell(dir + "/v"), "--cycles must be > 0"},
       {"-o " + quoteShell(file), "exists and is not a folder"},
       {"--fix body_pitch -o " + quoteShell(dir + "/v"), "--fix needs --simulate"},
