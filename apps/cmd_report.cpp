@@ -100,8 +100,13 @@ void run(ReportCli& c) {
 
   if (data.viewer) {
     std::cerr << "report: 3-D view" << std::endl;
-    data.json["viewer"] = report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
-    data.json["timings_seconds"]["viewer_write"] = data.json["viewer"]["seconds"];
+    try {  // optional like the figures: a build without the three.js bundle still reports
+      data.json["viewer"] =
+          report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
+      data.json["timings_seconds"]["viewer_write"] = data.json["viewer"]["seconds"];
+    } catch (const std::exception& e) {
+      data.json["not_available"].push_back({{"section", "3-D view"}, {"reason", e.what()}});
+    }
   }
   const report::Document doc = report::buildReportDocument(data.json, figs.drawn, figs.warning);
   writeOutputFile(c.out + "/report.json", [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });

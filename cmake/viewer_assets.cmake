@@ -1,8 +1,9 @@
 # The viewer's files embedded in the flapbody binary (apps/viewer_assets.h).
 # three.js comes from the npm registry at the version pinned in viewer/package-lock.json:
 # `npm ci` into the build folder (node_modules never enters the source tree), then esbuild, also
-# pinned there, bundles viewer/three_entry.js into one classic script, three.min.js. Without npm
-# and node the build still succeeds, with an empty bundle: `flapbody view` then says so.
+# pinned there, bundles viewer/three_entry.js into one classic script, three.min.js
+# (cmake/bundle_three.cmake). Without npm and node, or without the registry, the build still
+# succeeds, with an empty bundle: `flapbody view` then says so.
 find_program(FLAPBODY_NPM npm)
 find_program(FLAPBODY_NODE NAMES node nodejs)
 set(viewer_src ${PROJECT_SOURCE_DIR}/viewer)
@@ -18,11 +19,10 @@ if(FLAPBODY_NPM AND FLAPBODY_NODE)
     OUTPUT ${three_bundle}
     COMMAND ${CMAKE_COMMAND} -E copy ${viewer_src}/package.json ${viewer_src}/package-lock.json
             ${viewer_src}/three_entry.js ${viewer_bin}
-    COMMAND ${FLAPBODY_NPM} ci --ignore-scripts --no-audit --no-fund --loglevel=error
-    COMMAND ${FLAPBODY_NODE} node_modules/esbuild/bin/esbuild three_entry.js --bundle --minify
-            --format=iife --global-name=THREE --log-level=warning --outfile=three.min.js
-    WORKING_DIRECTORY ${viewer_bin}
+    COMMAND ${CMAKE_COMMAND} -DNPM=${FLAPBODY_NPM} -DNODE=${FLAPBODY_NODE} -DDIR=${viewer_bin}
+            -P ${PROJECT_SOURCE_DIR}/cmake/bundle_three.cmake
     DEPENDS ${viewer_src}/package.json ${viewer_src}/package-lock.json ${viewer_src}/three_entry.js
+            ${PROJECT_SOURCE_DIR}/cmake/bundle_three.cmake
     COMMENT "three.js ${FLAPBODY_THREE_VERSION} from npm, bundled for the viewer"
     VERBATIM)
 else()
