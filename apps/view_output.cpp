@@ -51,12 +51,19 @@ json viewGeometryJson(const ViewGeometry& g) {
   j["links"] = g.links;
   j["length_scale"] = g.length_scale;
   j["shapes"] = json::array();
-  for (const ViewShape& s : g.shapes)
-    j["shapes"].push_back({{"link", s.link},
-                           {"kind", toString(s.kind)},
-                           {"size", arr(s.size)},
-                           {"origin", poseJson(s.origin)},
-                           {"source", s.source}});
+  for (const ViewShape& s : g.shapes) {
+    json shape = {{"link", s.link},
+                  {"kind", toString(s.kind)},
+                  {"size", arr(s.size)},
+                  {"origin", poseJson(s.origin)},
+                  {"source", s.source}};
+    if (s.kind == ViewShapeKind::Mesh) {
+      json t = json::array();
+      for (float v : s.triangles) t.push_back(round6(v));
+      shape["triangles"] = t;
+    }
+    j["shapes"].push_back(shape);
+  }
   j["wings"] = json::array();
   for (const ViewWing& w : g.wings) {
     json le = json::array(), te = json::array();

@@ -5,9 +5,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "plugin/stl_mesh.h"
 
 namespace flapbody {
 
@@ -23,6 +26,8 @@ const char* toString(ViewShapeKind kind) {
       return "cylinder";
     case ViewShapeKind::Sphere:
       return "sphere";
+    case ViewShapeKind::Mesh:
+      return "mesh";
   }
   return "?";
 }
@@ -108,9 +113,22 @@ ViewPose toViewPose(const urdf::Pose& p) {
   return v;
 }
 
-// URDF visuals per link name (box, cylinder, sphere); mesh visuals are listed in `meshes`.
+// A mesh's filename as a path: file:// stripped, relative names from the model file's folder;
+// package:// (a ROS package path) cannot be resolved without ROS.
+std::string meshPath(const std::string& model_file, const std::string& name) {
+  std::string n = name;
+  if (n.rfind("file://", 0) == 0) n = n.substr(7);
+  if (n.find("://") != std::string::npos)
+    throw std::runtime_error("'" + name + "': only plain paths and file:// are resolved");
+  const std::filesystem::path p(n);
+  if (p.extension() != ".stl" && p.extension() != ".STL")
+    throw std::runtime_error("'" + name + "': only STL meshes are read");
+  return p.is_absolute() ? n : (std::filesystem::path(model_file).parent_path() / p).string();
+}
+
+// URDF visuals per link name (box, cylinder, sphere, STL mesh); what is left out goes to notes.
 std::map<std::string, std::vector<ViewShape>> readVisuals(const std::string& file,
-                                                          std::vector<std::string>& meshes) {
+                                                          std::vector<std::string>& notes) {
   std::map<std::string, std::vector<ViewShape>> out;
   std::ifstream in(file);
   if (!in) return out;
@@ -137,14 +155,36 @@ std::map<std::string, std::vector<ViewShape>> readVisuals(const std::string& fil
         const double r = static_cast<const urdf::Sphere&>(g).radius;
         s.kind = ViewShapeKind::Sphere;
         s.size = {r, r, r};
+      } else if (g.type == urdf::Geometry::MESH) {
+        const auto& m = static_cast<const urdf::Mesh&>(g);
+        try {
+          s.kind = ViewShapeKind::Mesh;
+          s.size = {m.scale.x, m.scale.y, m.scale.z};
+          s.triangles = readStlTriangles(meshPath(file, m.filename));
+          for (size_t i = 0; i < s.triangles.size(); ++i)
+            s.triangles[i] = static_cast<float>(s.triangles[i] * s.size[i % 3]);
+        } catch (const std::exception& e) {
+          notes.push_back("link '" + name + "': mesh visual not drawn (" + e.what() + ")");
+          continue;
+        }
       } else {
-        meshes.push_back(name);
         continue;
       }
       out[name].push_back(s);
     }
   }
   return out;
+}
+
+// Half the largest dimension of a shape, about its own origin [m].
+double extent(const ViewShape& s) {
+  double e = 0;
+  for (float v : s.triangles) e = std::max(e, std::abs(static_cast<double>(v)));
+  const double k = s.kind == ViewShapeKind::Box ? 0.5 : 1.0;
+  const double size = s.kind == ViewShapeKind::Cylinder
+                          ? std::max(s.size[0], 0.5 * s.size[2])
+                          : k * std::max({s.size[0], s.size[1], s.size[2]});
+  return s.kind == ViewShapeKind::Mesh ? e : std::max(e, size);
 }
 
 void addJointLines(const FlapModel& model, const std::map<std::string, int>& link_index,
@@ -196,10 +236,7 @@ ViewGeometry calcViewGeometry(const FlapModel& model, int span_stations) {
     g.wings.push_back(makeWing(model, w, link_index.at(link), span_stations));
     g.length_scale = w == 0 ? g.wings[0].length : std::max(g.length_scale, g.wings[w].length);
   }
-  std::vector<std::string> meshes;
-  const auto visuals = readVisuals(d.file, meshes);
-  for (const std::string& m : meshes)
-    g.notes.push_back("link '" + m + "': mesh visual not drawn (its inertia ellipsoid is)");
+  const auto visuals = readVisuals(d.file, g.notes);
   double largest_semi_axis = 0;
   for (const LinkDescription& l : d.links) {
     if (!link_index.count(l.name)) continue;
@@ -213,9 +250,9 @@ ViewGeometry calcViewGeometry(const FlapModel& model, int span_stations) {
     }
     ViewShape s;
     if (wing_of_link.count(l.name) || !makeInertiaEllipsoid(l, li, s)) continue;
-    largest_semi_axis = std::max({largest_semi_axis, s.size[0], s.size[1], s.size[2]});
     g.shapes.push_back(s);
   }
+  for (const ViewShape& s : g.shapes) largest_semi_axis = std::max(largest_semi_axis, extent(s));
   if (g.wings.empty() && largest_semi_axis > 0) g.length_scale = 2 * largest_semi_axis;
   addJointLines(model, link_index, g);
   return g;

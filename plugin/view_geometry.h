@@ -15,11 +15,13 @@
 // edge at x_W = x0 c(r), trailing edge at x_W = -(1 - x0) c(r), sampled at span stations
 // clustered at both ends (the chord's root and tip behaviour is a power of r_hat and 1 - r_hat);
 // a chord that is infinite at the root (lambda < 1) is drawn at its value at the first station.
-// Bodies: a link's URDF visuals (box, cylinder, sphere) when it has any, else, for a link with
-// mass that is not a wing, the solid ellipsoid of the same mass and inertia: with principal
-// moments I_a, I_b, I_c about the mass centre, the semi-axis along a is
+// Bodies: a link's URDF visuals (box, cylinder, sphere, STL mesh) when it has any, else, for a
+// link with mass that is not a wing, the solid ellipsoid of the same mass and inertia: with
+// principal moments I_a, I_b, I_c about the mass centre, the semi-axis along a is
 //   a^2 = 5 (I_b + I_c - I_a) / (2 m)   (I_a = m (b^2 + c^2) / 5 for a solid ellipsoid).
-// Mesh visuals are not read: such a link falls back to its ellipsoid, and `notes` says so.
+// A mesh file is found relative to the model file's folder (or as file://PATH); one that cannot
+// be read (package:// URIs, other formats than STL, a broken file) is left out with a note in
+// `notes`, and a link left without visuals gets its ellipsoid.
 // Lines: the axis of every 1-DOF joint through the child frame's origin (fixed in the child
 // link: a pin's axis is fixed in both links), and for each wing the stroke plane, the disc of
 // radius R about the flap axis at the flap hinge, fixed in the flap joint's parent link.
@@ -41,17 +43,18 @@ struct ViewPose {
   std::array<double, 4> quaternion_wxyz{1, 0, 0, 0};
 };
 
-enum class ViewShapeKind { Ellipsoid, Box, Cylinder, Sphere };
+enum class ViewShapeKind { Ellipsoid, Box, Cylinder, Sphere, Mesh };
 const char* toString(ViewShapeKind kind);
 
 struct ViewShape {
   int link = -1;  ///< index in ViewGeometry::links
   ViewShapeKind kind = ViewShapeKind::Ellipsoid;
   /// Ellipsoid: semi-axes; box: edge lengths; cylinder: (radius, radius, length) along z;
-  /// sphere: (radius, radius, radius) [m].
+  /// sphere: (radius, radius, radius); mesh: its scale [m].
   std::array<double, 3> size{0, 0, 0};
-  ViewPose origin;     ///< the shape's frame in the link frame
-  std::string source;  ///< "inertia" or "visual"
+  std::vector<float> triangles;  ///< mesh: 9 per triangle, in the shape frame, scaled [m]
+  ViewPose origin;               ///< the shape's frame in the link frame
+  std::string source;            ///< "inertia" or "visual"
 };
 
 struct ViewWing {
@@ -86,7 +89,7 @@ struct ViewGeometry {
   std::vector<ViewWing> wings;  ///< FlapModel wing order
   std::vector<ViewAxis> axes;
   std::vector<ViewStrokePlane> stroke_planes;
-  double length_scale = 1;  ///< the longest wing's span, else the body's longest semi-axis [m]
+  double length_scale = 1;  ///< the longest wing's span, else twice the largest half size [m]
   std::vector<std::string> notes;
 };
 

@@ -8,7 +8,7 @@
 Reads the geometry and motions `flapbody view` writes (docs/VIEW.md) and draws what the
 browser viewer draws, from the same numbers: each link posed by its frame's position and
 quaternion, the wings as their planforms (leading edge red), the bodies as their ellipsoids or
-visual boxes / cylinders / spheres, the hinge axes, the wing-tip trails and each wing's lift.
+visual boxes / cylinders / spheres / STL meshes, the hinge axes, the wing-tip trails and each wing's lift.
 Frames are resampled uniformly in time, slow motion as in the viewer (one wingbeat in
 --wingbeat-seconds of the animation); the links' poses are interpolated linearly between the
 recorded frames (orientation by normalized linear blending of the quaternions, fine at the
@@ -82,6 +82,12 @@ def draw(ax, data, motion, t):
     poses, i, f = pose_at(motion, t)
     for shape in g["shapes"]:
         p, R = poses[shape["link"]]
+        o = shape["origin"]
+        if shape["kind"] == "mesh":
+            tri = np.asarray(shape["triangles"]).reshape(-1, 3, 3)
+            tri = (tri @ rotation(np.asarray(o[3:])).T + np.asarray(o[:3])) @ R.T + p
+            ax.add_collection3d(Poly3DCollection(tri, facecolor="#8a6d4b", edgecolor="none"))
+            continue
         pts = shape_surface(shape) @ R.T + p
         ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], color="#8a6d4b", linewidth=0,
                         shade=True)

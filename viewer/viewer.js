@@ -54,14 +54,21 @@
     return g;
   });
   const bodyMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7 });
+  const meshMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7,
+                                                        side: THREE.DoubleSide });
   for (const s of G.shapes) {
     let geo;
-    if (s.kind === 'box') geo = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
+    if (s.kind === 'mesh') {
+      geo = new THREE.BufferGeometry();
+      geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(s.triangles), 3));
+      geo.computeVertexNormals();
+    } else if (s.kind === 'box') geo = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
     else if (s.kind === 'cylinder') {
       geo = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[2], 32);
       geo.rotateX(Math.PI / 2);  // three's cylinder runs along y, URDF's along z
     } else geo = new THREE.SphereGeometry(1, 40, 20);
-    const mesh = new THREE.Mesh(geo, bodyMaterial);
+    // Mesh files do not all wind their triangles outward: draw both sides.
+    const mesh = new THREE.Mesh(geo, s.kind === 'mesh' ? meshMaterial : bodyMaterial);
     if (s.kind === 'ellipsoid' || s.kind === 'sphere') mesh.scale.set(s.size[0], s.size[1], s.size[2]);
     const holder = new THREE.Group();
     place(holder, s.origin);
