@@ -10,6 +10,8 @@
   const D = window.FLAPBODY_MOTION;
   const info = document.getElementById('info');
   const fail = (msg) => { info.textContent = msg; throw new Error(msg); };
+  // Names come from the model file: shown as text, never as markup.
+  const esc = (text) => String(text).replace(/[&<>"]/g, (c) => `&#${c.charCodeAt(0)};`);
   if (!D) fail('motion.js did not load: open index.html from its own folder');
   if (typeof THREE === 'undefined') fail('three.min.js did not load');
   const G = D.geometry;
@@ -53,61 +55,74 @@
     scene.add(g);
     return g;
   });
-  const bodyMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7 });
-  const meshMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7,
-                                                        side: THREE.DoubleSide });
-  for (const s of G.shapes) {
-    let geo;
-    if (s.kind === 'mesh') {
-      geo = new THREE.BufferGeometry();
-      geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(s.triangles), 3));
-      geo.computeVertexNormals();
-    } else if (s.kind === 'box') geo = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
-    else if (s.kind === 'cylinder') {
-      geo = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[2], 32);
-      geo.rotateX(Math.PI / 2);  // three's cylinder runs along y, URDF's along z
-    } else geo = new THREE.SphereGeometry(1, 40, 20);
-    // Mesh files do not all wind their triangles outward: draw both sides.
-    const mesh = new THREE.Mesh(geo, s.kind === 'mesh' ? meshMaterial : bodyMaterial);
-    if (s.kind === 'ellipsoid' || s.kind === 'sphere') mesh.scale.set(s.size[0], s.size[1], s.size[2]);
-    const holder = new THREE.Group();
-    place(holder, s.origin);
-    holder.add(mesh);
-    links[s.link].add(holder);
-  }
-  const wingColors = [0x3b7dd8, 0xd8893b, 0x3bb07a, 0x9b59b6];
-  G.wings.forEach((w, i) => {
-    const outline = w.leading.map((p) => new THREE.Vector2(p[0], p[1]))
-      .concat(w.trailing.slice().reverse().map((p) => new THREE.Vector2(p[0], p[1])));
-    const material = new THREE.MeshStandardMaterial({
-      color: wingColors[i % wingColors.length], side: THREE.DoubleSide, transparent: true,
-      opacity: 0.8, roughness: 0.5 });
-    links[w.link].add(new THREE.Mesh(new THREE.ShapeGeometry(new THREE.Shape(outline)), material));
-    const edge = outline.map((p) => new THREE.Vector3(p.x, p.y, 0));
-    edge.push(edge[0].clone());
-    links[w.link].add(lineOf(edge, new THREE.LineBasicMaterial({ color: 0x223344 })));
-    // The leading edge thicker in colour: the pitch flip at a reversal is then easy to see.
-    links[w.link].add(lineOf(w.leading.map((p) => new THREE.Vector3(p[0], p[1], 0)),
-                             new THREE.LineBasicMaterial({ color: 0xc0392b })));
-  });
-  for (const a of G.axes) {
-    const p = new THREE.Vector3(...a.point), d = new THREE.Vector3(...a.direction);
-    const half = (a.translation ? 0.3 : 0.6) * L;
-    links[a.link].add(lineOf([p.clone().addScaledVector(d, -half), p.clone().addScaledVector(d, half)]));
-  }
-  for (const sp of G.stroke_planes) {
-    const ring = [];
-    for (let k = 0; k <= 96; ++k) {
-      const phi = (2 * Math.PI * k) / 96;
-      ring.push(new THREE.Vector3(sp.radius * Math.cos(phi), sp.radius * Math.sin(phi), 0));
+  addShapes(links);
+  addWings(links);
+  addLines(links);
+
+  function addShapes(links) {
+    const bodyMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7 });
+    const meshMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7,
+                                                          side: THREE.DoubleSide });
+    for (const s of G.shapes) {
+      let geo;
+      if (s.kind === 'mesh') {
+        geo = new THREE.BufferGeometry();
+        geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(s.triangles), 3));
+        geo.computeVertexNormals();
+      } else if (s.kind === 'box') geo = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
+      else if (s.kind === 'cylinder') {
+        geo = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[2], 32);
+        geo.rotateX(Math.PI / 2);  // three's cylinder runs along y, URDF's along z
+      } else geo = new THREE.SphereGeometry(1, 40, 20);
+      // Mesh files do not all wind their triangles outward: draw both sides.
+      const mesh = new THREE.Mesh(geo, s.kind === 'mesh' ? meshMaterial : bodyMaterial);
+      if (s.kind === 'ellipsoid' || s.kind === 'sphere') mesh.scale.set(s.size[0], s.size[1], s.size[2]);
+      const holder = new THREE.Group();
+      place(holder, s.origin);
+      holder.add(mesh);
+      links[s.link].add(holder);
     }
-    const holder = new THREE.Group();
-    holder.position.set(...sp.center);
-    holder.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1),
-                                         new THREE.Vector3(...sp.normal).normalize());
-    holder.add(lineOf(ring, new THREE.LineDashedMaterial({ color: 0x999999, dashSize: L / 20, gapSize: L / 30 })));
-    holder.children[0].computeLineDistances();
-    links[sp.link].add(holder);
+  }
+
+  function addWings(links) {
+    const wingColors = [0x3b7dd8, 0xd8893b, 0x3bb07a, 0x9b59b6];
+    G.wings.forEach((w, i) => {
+      const outline = w.leading.map((p) => new THREE.Vector2(p[0], p[1]))
+        .concat(w.trailing.slice().reverse().map((p) => new THREE.Vector2(p[0], p[1])));
+      const material = new THREE.MeshStandardMaterial({
+        color: wingColors[i % wingColors.length], side: THREE.DoubleSide, transparent: true,
+        opacity: 0.8, roughness: 0.5 });
+      links[w.link].add(new THREE.Mesh(new THREE.ShapeGeometry(new THREE.Shape(outline)), material));
+      const edge = outline.map((p) => new THREE.Vector3(p.x, p.y, 0));
+      edge.push(edge[0].clone());
+      links[w.link].add(lineOf(edge, new THREE.LineBasicMaterial({ color: 0x223344 })));
+      // The leading edge in red: the pitch flip at a reversal is then easy to see.
+      links[w.link].add(lineOf(w.leading.map((p) => new THREE.Vector3(p[0], p[1], 0)),
+                               new THREE.LineBasicMaterial({ color: 0xc0392b })));
+    });
+  }
+
+  // Hinge axes through their child frames, stroke planes as dashed circles about the flap axes.
+  function addLines(links) {
+    for (const a of G.axes) {
+      const p = new THREE.Vector3(...a.point), d = new THREE.Vector3(...a.direction);
+      const half = (a.translation ? 0.3 : 0.6) * L;
+      links[a.link].add(lineOf([p.clone().addScaledVector(d, -half), p.clone().addScaledVector(d, half)]));
+    }
+    for (const sp of G.stroke_planes) {
+      const ring = [];
+      for (let k = 0; k <= 96; ++k) {
+        const phi = (2 * Math.PI * k) / 96;
+        ring.push(new THREE.Vector3(sp.radius * Math.cos(phi), sp.radius * Math.sin(phi), 0));
+      }
+      const holder = new THREE.Group();
+      holder.position.set(...sp.center);
+      holder.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1),
+                                           new THREE.Vector3(...sp.normal).normalize());
+      holder.add(lineOf(ring, new THREE.LineDashedMaterial({ color: 0x999999, dashSize: L / 20, gapSize: L / 30 })));
+      holder.children[0].computeLineDistances();
+      links[sp.link].add(holder);
+    }
   }
 
   // ---- per-wing overlays in ground: tip trails and lift arrows ----
@@ -171,7 +186,14 @@
       g.position.copy(lerp3(fr.poses[i], fr.poses[j], 7 * k, f));
       g.quaternion.slerpQuaternions(quat(fr.poses[i], 7 * k + 3), quat(fr.poses[j], 7 * k + 3), f);
     });
-    const T = m.period, t0 = fr.time[0];
+    poseOverlays(m, time, i, j, f);
+    follow();
+    describe(m, time, i);
+  }
+
+  // Tip trails over the last wingbeat and the lift arrows, interpolated like the poses.
+  function poseOverlays(m, time, i, j, f) {
+    const fr = m.frames, T = m.period, t0 = fr.time[0];
     G.wings.forEach((w, k) => {
       const pos = trails[k].geometry.attributes.position;
       for (let n = 0; n < TRAIL; ++n) {
@@ -186,15 +208,17 @@
       arrows[k].setDirection(new THREE.Vector3(0, 0, lift >= 0 ? 1 : -1));
       arrows[k].setLength(Math.max(len, 1e-6), Math.min(0.12 * L, 0.5 * len), Math.min(0.06 * L, 0.25 * len));
     });
-    const n = (time - t0) / T;
-    const branches = fr.branches[i].map((b, k) => ' &middot; ' + G.wings[k].name + (b > 0 ? ' down' : ' up')).join(',');
+  }
+
+  function describe(m, time, i) {
+    const fr = m.frames, n = (time - fr.time[0]) / m.period;
+    const branches = fr.branches[i].map((b, k) => ' &middot; ' + esc(G.wings[k].name) + (b > 0 ? ' down' : ' up')).join(',');
     let growth = '';
     if (m.multiplier) {
       const mod = Math.hypot(m.multiplier[0], m.multiplier[1]);
       growth = ` &middot; |mu| = ${mod.toFixed(3)} per period, |mu|^n = ${Math.pow(mod, Math.floor(n)).toFixed(2)}`;
     }
-    follow();
-    info.innerHTML = `<b>${D.geometry.model}</b> (${D.model}): ${m.description}<br>` +
+    info.innerHTML = `<b>${esc(D.geometry.model)}</b> (${esc(D.model)}): ${esc(m.description)}<br>` +
       `t = ${(1e3 * time).toFixed(2)} ms &middot; wingbeat ${Math.floor(n) + 1}, t/T = ${(n % 1).toFixed(3)}${branches}${growth}`;
   }
 
