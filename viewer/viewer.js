@@ -212,7 +212,7 @@
 
   function describe(m, time, i) {
     const fr = m.frames, n = (time - fr.time[0]) / m.period;
-    const branches = fr.branches[i].map((b, k) => ' &middot; ' + esc(G.wings[k].name) + (b > 0 ? ' down' : ' up')).join(',');
+    const branches = fr.branches[i].map((b, k) => ' &middot; ' + esc(G.wings[k].name) + (b > 0 ? ' down' : ' up')).join('');
     let growth = '';
     if (m.multiplier) {
       const mod = Math.hypot(m.multiplier[0], m.multiplier[1]);

@@ -9,7 +9,7 @@
 set -euo pipefail
 exe=$1 chromium=$2 node=$3 out=$4 mode=$5
 here=$(cd "$(dirname "$0")" && pwd)
-model="$here/../../urdf/hawkmoth.urdf"
+model="$(cd "$here/../.." && pwd)/urdf/hawkmoth.urdf"
 rm -rf "$out/viewer" "$out/report"
 mkdir -p "$out"
 if [ "$mode" = report ]; then
