@@ -180,6 +180,15 @@ void checkViewerIsEmbedded(const QuickReport& q) {
   const std::string md = flapbody::test::readFile(q.dir + "/report.md");
   EXPECT_NE(html.find("<iframe src=\"viewer/index.html\""), std::string::npos);
   EXPECT_NE(md.find("](viewer/index.html)"), std::string::npos);
+  // The page opens with the verdicts; the contents link every section by GitHub's anchors.
+  EXPECT_LT(html.find("<h2 id=\"verdicts\">Verdicts</h2>"), html.find("<iframe"));
+  EXPECT_LT(html.find("<iframe"), html.find("<h2 id=\"model\">"));
+  EXPECT_NE(html.find("<a href=\"#comparison-of-the-methods\">"), std::string::npos);
+  EXPECT_NE(md.find("- [Comparison of the methods](#comparison-of-the-methods)"),
+            std::string::npos);
+  for (const auto& r : q.report["comparison"]["rows"])  // every method in the verdict table
+    EXPECT_LT(html.find("<td>" + r["label"].get<std::string>() + "</td>"), html.find("<iframe"))
+        << r["label"];
   if (!haveMatplotlib()) return;
   EXPECT_EQ(q.report["viewer"]["still"], "viewer_first_frame.png");
   expectValidPng(q.dir + "/viewer_first_frame.png");
