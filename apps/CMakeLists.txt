@@ -11,3 +11,7 @@ target_link_libraries(flapbody_cli PUBLIC flapbody_plugin flapbody_averaging_cor
 add_executable(flapbody main.cpp)
 target_link_libraries(flapbody PRIVATE flapbody_cli)
 install(TARGETS flapbody RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+include(${PROJECT_SOURCE_DIR}/cmake/viewer_assets.cmake)
+# The embedded viewer files belong to the library: `flapbody view` and the report live there.
+target_sources(flapbody_cli PRIVATE ${FLAPBODY_VIEWER_ASSETS_CPP})

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   flapbody::app::registerConvergence(app);
   flapbody::app::registerReport(app);
   flapbody::app::registerSweep(app);
+  flapbody::app::registerView(app);
   // CLI11 answers a misspelt command with "A subcommand is required": name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const CLI::App& registered = app;

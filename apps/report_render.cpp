@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "apps/report_summary.h"
+
 namespace flapbody::app::report {
 
 const std::vector<std::string>& reportFigureNames() {
@@ -422,15 +424,9 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
   const json& m = report["model"];
   Document d("flapbody report: " + m["name"].get<std::string>());
   Writer w(d, drawn, figure_warning);
-  std::string verdicts;
-  for (const auto& r : report["comparison"]["rows"])
-    verdicts += (verdicts.empty() ? "" : "; ") + r["label"].get<std::string>() + ": " +
-                r["verdict"].get<std::string>();
   d.paragraph(
       "Trim and stability of hover after Hassan & Taha, Multi-Body Formulation of "
-      "Flapping Wing Dynamics, Part II. Every number on this page is in report.json. "
-      "Hover stability by method: " +
-      verdicts + ".");
+      "Flapping Wing Dynamics, Part II. Every number on this page is in report.json.");
   if (!figure_warning.empty()) d.paragraph("Warning: " + figure_warning);
   if (!report["not_available"].empty()) {
     std::vector<std::string> items;
@@ -439,15 +435,17 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
     d.paragraph("Not in this report:");
     d.list(items);
   }
+  summarySection(d, report, drawn);
   modelSection(d, m);
   trimSection(d, report["trim"], report.value("evaluated_at", json::object()));
   stabilitySection(d, report["stability"]);
   higherOrderSection(d, report["stability"]);
   if (report.contains("floquet")) floquetSection(d, report["floquet"]);
   comparisonSection(d, report["comparison"]);
-  w.figure("figure3_eigenvalues",
-           "Figure 3: eigenvalues of the averaged systems on the s-plane (the smoothed series "
-           "lies far to the left: see the multiplier plane).");
+  if (!report.contains("viewer"))  // else it stands beside the 3-D view at the top
+    w.figure("figure3_eigenvalues",
+             "Figure 3: eigenvalues of the averaged systems on the s-plane (the smoothed series "
+             "lies far to the left: see the multiplier plane).");
   w.figure("figure3_multipliers",
            "Figure 3 in the multiplier plane: exp(lambda T) of each averaged system, with the "
            "unit circle.");
