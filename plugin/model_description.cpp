@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -629,6 +630,9 @@ ModelDescription readModelFile(const std::string& path) {
   // A bound on what is read, so that a device (/dev/urandom) or a huge file fails quickly
   // instead of filling memory: the largest model files are a few hundred kB.
   constexpr std::streamsize kMaxModelBytes = 64 << 20;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ModelError(path, "file", "is a folder, not a model file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, "file", "cannot be opened");
   std::string text;

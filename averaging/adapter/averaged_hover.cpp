@@ -170,7 +170,7 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
   if (!settings.U && h.flap_amplitude > kMaxFlapSemiAmplitude)
     throw std::invalid_argument(
         model.getDescription().file + ": carrying the weight needs a flap semi-amplitude of " +
-        std::to_string(h.flap_amplitude * 180 / M_PI) +
+        formatNumber(h.flap_amplitude * 180 / M_PI) +
         " deg by eq. 19 (above 180 deg the stroke sweeps more than a full turn): the wings "
         "cannot hover this model");
   out.U_eq19 = h.U_trim_eq19;
