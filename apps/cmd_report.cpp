@@ -126,6 +126,7 @@ void run(ReportCli& c) {
       data.json["viewer"] =
           report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
       data.json["timings_seconds"]["viewer_write"] = data.json["viewer"]["seconds"];
+      data.json["viewer"].erase("seconds");  // timings live under timings_seconds only
     } catch (const std::exception& e) {
       data.json["not_available"].push_back({{"section", "3-D view"}, {"reason", e.what()}});
     }
