@@ -146,7 +146,10 @@ std::string formatStatusRow(const nlohmann::json& j) {
   }
   double max_re = -INFINITY;
   for (const auto& e : j["eigenvalues"]) max_re = std::max(max_re, e[0].get<double>());
-  row << std::setw(13) << j["U_trim"].get<double>() << std::setw(13) << max_re << "  "
+  // At a given U (--U) a point is evaluated, not trimmed: its U is under evaluated_at.
+  const double U = j.contains("U_trim") ? j["U_trim"].get<double>()
+                                        : j["evaluated_at"]["U"].get<double>();
+  row << std::setw(13) << U << std::setw(13) << max_re << "  "
       << j["verdict"].get<std::string>();
   if (j.contains("floquet")) {
     const auto& f = j["floquet"];

@@ -44,7 +44,8 @@ void verdictTable(Document& d, const json& report) {
     const bool floquet = r["method"] == "floquet";
     rows.push_back({r["label"].get<std::string>(),
                     r["order"].is_null() ? "-" : std::to_string(r["order"].get<int>()),
-                    formatNumber(r["U_trim"].get<double>(), 5),
+                    formatNumber(r["U"].get<double>(), 5) +
+                        (r.value("trimmed", true) ? "" : " (given, not trimmed)"),
                     floquet ? leadingMultiplier(r, report.value("floquet", json::object()))
                             : leadingEigenvalue(r),
                     r["verdict"].get<std::string>()});
