@@ -104,7 +104,7 @@ namespace {
 // When a stroke reversal falls on a report time, the TimeStepper returns the state right after
 // the event handler flipped the pitch sign (a Stage::Time variable), realized only through
 // Position; reading body velocities from it then throws "State Cache entry was out of date".
-// At the hawkmoth's 26 Hz reversals never land exactly on a sample; at tens of kHz the event
+// At the hawkmoth's 26 Hz reversals never land exactly on a sample; from about 300 kHz the event
 // localization window is wider than the sample spacing and they do. Such a state is copied
 // and realized before anything reads it.
 const sb::State& getRealizedState(const sb::System& system, const sb::Integrator& integ,

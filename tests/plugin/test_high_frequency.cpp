@@ -1,4 +1,4 @@
-// Stroke reversals that land on a report time. At tens of kHz the event localization window is
+// Stroke reversals that land on a report time. From about 300 kHz the event localization window is
 // wider than the sample spacing, so reversals fall exactly on sample times, and the state the
 // TimeStepper returns there is realized only through Position. Reading the wings' loads from it
 // threw Simbody's "State Cache entry was out of date at Stage Position" until simulate()
