@@ -175,3 +175,27 @@ TEST(FloquetCli, BadInputFailsCleanlyWithoutPartialOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+// The comparison with averaging is optional: a row that cannot be computed (on Drosophila the
+// third-order balance at the averaged trim does not converge) is reported as not available
+// with its reason, and the orbit, the multipliers and the exit status stay.
+TEST(FloquetCli, AComparisonRowThatFailsIsNotAvailableAndTheRunSucceeds) {
+  const RunResult r = runFlapbody("floquet " + quoteShell(kSourceDir + "/urdf/drosophila.urdf") +
+                                  " --json --compare series");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["multipliers"].empty());
+  ASSERT_EQ(j["comparison"].size(), 6u);  // orders 1-3 at two points
+  for (const auto& c : j["comparison"]) {
+    if (c.contains("not_available")) {
+      EXPECT_FALSE(c["not_available"].get<std::string>().empty());
+      EXPECT_FALSE(c.contains("eigenvalues"));
+    } else {
+      EXPECT_TRUE(c.contains("eigenvalues")) << c.dump().substr(0, 300);
+    }
+  }
+}
+
+}  // namespace
