@@ -4,15 +4,18 @@
 // averaged trim and the periodic orbit are re-solved (U re-trimmed: the flap excursion falls like
 // 1/omega), and each averaging method's eigenvalues are set beside the Floquet exponents of the
 // orbit: how far the re-trimmed U and the matched exponents are from the Floquet result, at the
-// orbit's t = 0 state (the stroboscopic/VOC point) and at the averaged trim. Orders 1-3
-// (series), 1 (exact): apps/floquet_comparison.h.
+// orbit's t = 0 state (the stroboscopic/VOC point) and at the averaged trim, for orders 1-3 of
+// each method (apps/floquet_comparison.h). Then the observed order of each row against omega,
+// beside the theorem's (apps/convergence_orders.h).
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/convergence_orders.h"
 #include "apps/floquet_comparison.h"
 #include "apps/periodic_options.h"
 #include "plugin/model_description.h"
@@ -59,27 +62,107 @@ double exponentDistance(const AveragedComparison& c, const periodic::HoverFloque
   return worst;
 }
 
-void run(const ConvergenceCli& o) {
-  const std::vector<double> factors = parseFactors(o.factors);
-  std::vector<std::string> methods;
-  if (o.compare == "both")
-    methods = {"series", "exact"};
-  else if (o.compare == "series" || o.compare == "exact")
-    methods = {o.compare};
-  else
-    throw std::invalid_argument("--compare '" + o.compare + "': use both, series or exact");
-  if (!o.U.empty())
-    throw std::invalid_argument("--U: the frequency study re-trims U at each omega");
-  const ModelDescription base = readModelFile(o.model);
-  if (!base.stroke) throw std::invalid_argument(o.model + ": no flapbody:stroke, no frequency");
+constexpr const char* kInputScaling =
+    "U re-trimmed where the model has lift; a given amplitude and the harmonics scale with omega "
+    "(U / omega fixed), the bias tau_0 stays";
+
+std::vector<std::string> parseMethods(const std::string& compare) {
+  if (compare == "both") return {"series", "exact"};
+  if (compare == "series" || compare == "exact") return {compare};
+  throw std::invalid_argument("--compare '" + compare + "': use both, series or exact");
+}
+
+void checkFrequencies(const ModelDescription& base, const std::string& model,
+                      const std::vector<double>& factors) {
+  if (!base.stroke) throw std::invalid_argument(model + ": no flapbody:stroke, no frequency");
   for (double k : factors)
     if (base.stroke->frequency * k > kMaxStrokeFrequency)
       throw std::invalid_argument("--omega-factors " + formatNumber(k) + ": " +
                                   formatNumber(base.stroke->frequency * k) +
                                   " Hz is above the largest stroke frequency a model may have, " +
                                   formatNumber(kMaxStrokeFrequency) + " Hz");
+}
+
+/// The comparisons of one factor as JSON rows and one text line; each available row's distance
+/// goes into the observed-order table.
+nlohmann::json comparisonRows(const std::vector<AveragedComparison>& cs, const OrbitRun& r,
+                              const periodic::HoverFloquet& f, double k,
+                              ObservedOrderTable& orders, std::ostream& out) {
+  nlohmann::json methods_json = nlohmann::json::array();
+  for (const auto& c : cs) {
+    if (!c.not_available.empty()) {
+      methods_json.push_back({{"order", c.order},
+                              {"method", c.method},
+                              {"operating_point", c.operating_point},
+                              {"not_available", c.not_available}});
+      continue;
+    }
+    const double du = c.U / r.orbit.U - 1, dl = exponentDistance(c, f);
+    const double floor = exponentDistanceFloor(c, f, r.orbit.period);
+    orders.add(c.order, c.method, c.operating_point, k, dl, floor);
+    methods_json.push_back({{"order", c.order},
+                            {"method", c.method},
+                            {"operating_point", c.operating_point},
+                            {"U", c.U},
+                            {"U_relative_to_orbit", du},
+                            {"eigenvalues", toJson(c.eigenvalues)},
+                            {"exponent_distance", dl},
+                            {"exponent_distance_error", floor},
+                            {"multiplier_distance", c.max_distance},
+                            {"verdict", c.verdict}});
+    out << "o" << c.order << " " << c.method << "/" << c.operating_point << ": " << du << ", "
+        << dl << "  ";
+  }
+  return methods_json;
+}
+
+/// Orbit, Floquet and the averaging comparisons at frequency factor k: one row.
+nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base, double k,
+                           const std::vector<std::string>& methods,
+                           const std::function<void(const std::string&)>& progress,
+                           ObservedOrderTable& orders, std::ostream& out) {
+  ModelDescription d = base;
+  d.stroke->frequency *= k;
+  // The theorem's limit is omega -> infinity at a fixed U / omega: the given amplitudes (used
+  // where U is not trimmed: a model without lift) scale with omega; the bias carries a weight
+  // and stays.
+  if (d.stroke->amplitude) *d.stroke->amplitude *= k;
+  for (double& a : d.stroke->harmonics_cos) a *= k;
+  for (double& b : d.stroke->harmonics_sin) b *= k;
+  const FlapModel model = FlapModel::build(d);
+  progress("convergence: omega factor " + formatNumber(k));
+  OrbitRun r = solveOrbit(model, o, progress);
+  const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
+  const auto cs = compareWithAveraging(model, r.orbit, f, methods, o.at, progress);
+  nlohmann::json row;
+  row["omega_factor"] = k;
+  row["frequency"] = d.stroke->frequency;
+  row["U_orbit"] = r.orbit.U;
+  row["flap_amplitude"] = r.orbit.flap_amplitude;
+  row["leading_modulus"] = f.analysis.leading_modulus;
+  row["verdict"] = periodic::toString(f.analysis.verdict);
+  nlohmann::json exponents = nlohmann::json::array();
+  for (const auto& m : f.analysis.multipliers)
+    exponents.push_back({m.exponent.real(), m.exponent.imag()});
+  row["floquet_exponents"] = exponents;
+  out << std::setw(7) << k << std::setw(10) << d.stroke->frequency << std::setw(12) << r.orbit.U
+      << std::setw(10) << (r.orbit.flap_amplitude.empty() ? 0.0 : r.orbit.flap_amplitude[0])
+      << std::setw(11) << f.analysis.leading_modulus << "  ";
+  row["averaging"] = comparisonRows(cs, r, f, k, orders, out);
+  out << "\n";
+  return row;
+}
+
+void run(const ConvergenceCli& o) {
+  const std::vector<double> factors = parseFactors(o.factors);
+  const std::vector<std::string> methods = parseMethods(o.compare);
+  if (!o.U.empty())
+    throw std::invalid_argument("--U: the frequency study re-trims U at each omega");
+  const ModelDescription base = readModelFile(o.model);
+  checkFrequencies(base, o.model, factors);
   const auto progress = stderrProgress();
   nlohmann::json rows = nlohmann::json::array();
+  ObservedOrderTable orders;
   std::ostringstream out;
   out << std::setprecision(4);
   out << "frequency study of " << o.model << " (averaging orders 1-3 against Floquet)\n";
@@ -87,58 +170,15 @@ void run(const ConvergenceCli& o) {
       << std::setw(10) << "epsilon" << std::setw(11) << "max|mu|"
       << "  "
       << "method/point: U_avg/U_orbit-1, max rel |lambda - lambda_F| (non-neutral modes)\n";
-  for (double k : factors) {
-    ModelDescription d = base;
-    d.stroke->frequency *= k;
-    const FlapModel model = FlapModel::build(d);
-    progress("convergence: omega factor " + formatNumber(k));
-    OrbitRun r = solveOrbit(model, o, progress);
-    const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
-    const auto cs = compareWithAveraging(model, r.orbit, f, methods, progress);
-    nlohmann::json row;
-    row["omega_factor"] = k;
-    row["frequency"] = d.stroke->frequency;
-    row["U_orbit"] = r.orbit.U;
-    row["flap_amplitude"] = r.orbit.flap_amplitude;
-    row["leading_modulus"] = f.analysis.leading_modulus;
-    row["verdict"] = periodic::toString(f.analysis.verdict);
-    std::vector<std::complex<double>> ex;
-    nlohmann::json exponents = nlohmann::json::array();
-    for (const auto& m : f.analysis.multipliers)
-      exponents.push_back({m.exponent.real(), m.exponent.imag()});
-    row["floquet_exponents"] = exponents;
-    nlohmann::json methods_json = nlohmann::json::array();
-    out << std::setw(7) << k << std::setw(10) << d.stroke->frequency << std::setw(12) << r.orbit.U
-        << std::setw(10) << (r.orbit.flap_amplitude.empty() ? 0.0 : r.orbit.flap_amplitude[0])
-        << std::setw(11) << f.analysis.leading_modulus << "  ";
-    for (const auto& c : cs) {
-      if (!c.not_available.empty()) {
-        methods_json.push_back({{"order", c.order},
-                                {"method", c.method},
-                                {"operating_point", c.operating_point},
-                                {"not_available", c.not_available}});
-        continue;
-      }
-      const double du = c.U / r.orbit.U - 1, dl = exponentDistance(c, f);
-      methods_json.push_back({{"order", c.order},
-                              {"method", c.method},
-                              {"operating_point", c.operating_point},
-                              {"U", c.U},
-                              {"U_relative_to_orbit", du},
-                              {"eigenvalues", toJson(c.eigenvalues)},
-                              {"exponent_distance", dl},
-                              {"multiplier_distance", c.max_distance},
-                              {"verdict", c.verdict}});
-      out << "o" << c.order << " " << c.method << "/" << c.operating_point << ": " << du << ", "
-          << dl << "  ";
-    }
-    out << "\n";
-    row["averaging"] = methods_json;
-    rows.push_back(row);
-  }
+  out << "(" << kInputScaling << ")\n";
+  for (double k : factors) rows.push_back(studyFactor(o, base, k, methods, progress, orders, out));
+  const std::vector<ObservedOrder> observed = orders.calcOrders();
+  out << formatObservedOrders(observed);
   nlohmann::json j;
   j["model"] = o.model;
   j["rows"] = rows;
+  j["observed_orders"] = observedOrdersJson(observed);
+  j["input_scaling"] = kInputScaling;
   j["averaging_orders_available"] = averagingOrders();
   if (o.json)
     printJson(j);
