@@ -6,6 +6,7 @@
 
 #include "apps/averaging_options.h"
 #include "averaging/adapter/higher_order_hover.h"
+#include "plugin/model_structure.h"
 
 namespace flapbody::app {
 
@@ -13,11 +14,24 @@ std::vector<int> averagingOrders() { return {1, 2, 3}; }
 
 namespace {
 
+/// The orbit's guesses of positions (not rates): where the averaged trim holds its positions.
+std::vector<std::string> positionGuesses(const FlapModel& model,
+                                         const std::vector<std::string>& guesses) {
+  std::vector<std::string> out;
+  for (const std::string& g : guesses) {
+    const int i = model.findStateIndex(averaging::parseAssignment(g).first);
+    if (i >= 0 && i < model.getStructure().nq) out.push_back(g);
+  }
+  return out;
+}
+
 averaging::AveragingSettings makeComparisonSettings(const periodic::HoverOrbit& orbit,
                                                     const std::string& method,
-                                                    const std::string& point) {
+                                                    const std::string& point,
+                                                    const std::vector<std::string>& positions) {
   averaging::AveragingSettings s;
   s.method = averaging::parseAveragingMethod(method);
+  if (point == "averaged_trim") s.at = positions;
   if (point == "orbit_t0") {
     s.U = orbit.U;
     for (size_t i = 0; i < orbit.state_names.size(); ++i) {
@@ -34,12 +48,12 @@ averaging::AveragingSettings makeComparisonSettings(const periodic::HoverOrbit& 
 // optional comparison and must not take the orbit and its multipliers down with it.
 AveragedComparison compareOne(const FlapModel& model, const periodic::HoverOrbit& orbit,
                               const Eigen::VectorXcd& mu, int order, const std::string& method,
-                              const std::string& point) {
+                              const std::string& point, const std::vector<std::string>& positions) {
   AveragedComparison c;
   c.order = order;
   c.method = method;
   c.operating_point = point;
-  const averaging::AveragingSettings s = makeComparisonSettings(orbit, method, point);
+  const averaging::AveragingSettings s = makeComparisonSettings(orbit, method, point, positions);
   averaging::AveragedStability a;
   averaging::HigherOrderStability h;
   const averaging::StabilityResult* st = nullptr;
@@ -75,7 +89,9 @@ AveragedComparison compareOne(const FlapModel& model, const periodic::HoverOrbit
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
+    const std::vector<std::string>& guesses,
     const std::function<void(const std::string&)>& progress) {
+  const std::vector<std::string> positions = positionGuesses(model, guesses);
   std::vector<AveragedComparison> out;
   Eigen::VectorXcd mu(floquet.analysis.multipliers.size());
   for (size_t i = 0; i < floquet.analysis.multipliers.size(); ++i)
@@ -84,7 +100,7 @@ std::vector<AveragedComparison> compareWithAveraging(
     for (const std::string& method : methods)
       for (const std::string point : {"orbit_t0", "averaged_trim"}) {
         if (progress) progress("comparison: " + method + " averaging at " + point);
-        out.push_back(compareOne(model, orbit, mu, order, method, point));
+        out.push_back(compareOne(model, orbit, mu, order, method, point, positions));
         if (progress && !out.back().not_available.empty())
           progress("comparison: not available: " + out.back().not_available);
       }

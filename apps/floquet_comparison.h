@@ -8,8 +8,9 @@
 // so the orbit's state at t = 0 IS the stroboscopic / VOC image of the orbit. The matching
 // averaged Jacobian is therefore A = D Lambda_1 at y = x*(0) (all coordinates, flap angle
 // phi(0) = -U b_phi / omega^2 included) with U = U_orbit: operating point "orbit_t0". For
-// reference the averaged trim (the paper's point: positions zero, velocities trimmed, the
-// averaged U) is compared too: operating point "averaged_trim".
+// reference the averaged trim (the paper's point: positions zero, or the positions the orbit's
+// guess gives, such as an upright pendulum's; velocities trimmed, the averaged U) is compared
+// too: operating point "averaged_trim".
 // Per method (series one-sided, exact) and operating point: eigenvalues lambda_j of A, their
 // multipliers exp(lambda_j T), matched to mu_i by minimum cost in multiplier space
 // (periodic/core/floquet.h matchModes), and A beside A_floquet entry by entry.
@@ -46,10 +47,12 @@ struct AveragedComparison {
 std::vector<int> averagingOrders();
 
 /// Comparisons for each method in `methods` ("series", "exact") and both operating points.
+/// guesses: the orbit's NAME=VALUE guesses; those of positions are held at the averaged trim.
 /// progress: one line per computation.
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
+    const std::vector<std::string>& guesses,
     const std::function<void(const std::string&)>& progress);
 
 nlohmann::json comparisonJson(const std::vector<AveragedComparison>& c,
