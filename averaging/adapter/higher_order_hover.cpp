@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "averaging/adapter/mirror_coordinates.h"
+#include "plugin/hover_figures.h"
 #include "plugin/model_error.h"
 
 namespace flapbody::averaging {
@@ -139,7 +140,9 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   if (symmetric)
     for (size_t k = 0; k < sys.switch_u.size(); ++k)
       out.trim.epsilon[k] = -x_point[sys.switch_u[k]];
-  out.trimmed = !settings.averaging.U;
+  // A model without lift keeps the model's amplitude at every order, as at first order: there
+  // is no weight for U to balance.
+  out.trimmed = !settings.averaging.U && calcHoverFigures(model).U_trim_eq19 > 0;
   if (out.trimmed && (order >= 2 || symmetric)) {
     // The paper's second-order balance: the state kept at the (first-order) averaged equilibrium
     // and U solved from the balance row (the velocity row in which U acts most: lift against
