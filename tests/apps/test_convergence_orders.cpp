@@ -70,7 +70,18 @@ std::pair<double, double> distanceAt(const nlohmann::json& rows, double k, int o
   return {0, 0};
 }
 
+/// Neither model has lift: every order at every point keeps the model's (scaled) amplitude.
+void expectModelAmplitudeEverywhere(const nlohmann::json& j) {
+  for (const auto& row : j["rows"])
+    for (const auto& a : row["averaging"]) {
+      ASSERT_TRUE(a.contains("U")) << a.dump();
+      EXPECT_DOUBLE_EQ(a["U"].get<double>(), row["U_orbit"].get<double>())
+          << "order " << a["order"] << " at " << a["operating_point"];
+    }
+}
+
 void expectTheoremOrders(const nlohmann::json& j, const std::vector<std::string>& points) {
+  expectModelAmplitudeEverywhere(j);
   int checked = 0;
   for (const auto& o : j["observed_orders"]) {
     const std::string point = o["operating_point"];
