@@ -86,8 +86,8 @@ void checkFrequencies(const ModelDescription& base, const std::string& model,
 /// The comparisons of one factor as JSON rows and one text line; each available row's distance
 /// goes into the observed-order table.
 nlohmann::json comparisonRows(const std::vector<AveragedComparison>& cs, const OrbitRun& r,
-                              const periodic::HoverFloquet& f, double k,
-                              ObservedOrderTable& orders, std::ostream& out) {
+                              const periodic::HoverFloquet& f, double k, ObservedOrderTable& orders,
+                              std::ostream& out) {
   nlohmann::json methods_json = nlohmann::json::array();
   for (const auto& c : cs) {
     if (!c.not_available.empty()) {
@@ -110,8 +110,8 @@ nlohmann::json comparisonRows(const std::vector<AveragedComparison>& cs, const O
                             {"exponent_distance_error", floor},
                             {"multiplier_distance", c.max_distance},
                             {"verdict", c.verdict}});
-    out << "o" << c.order << " " << c.method << "/" << c.operating_point << ": " << du << ", "
-        << dl << "  ";
+    out << "o" << c.order << " " << c.method << "/" << c.operating_point << ": " << du << ", " << dl
+        << "  ";
   }
   return methods_json;
 }

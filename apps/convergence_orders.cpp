@@ -39,9 +39,8 @@ std::vector<ObservedOrder> ObservedOrderTable::calcOrders() const {
         o.factors_at_floor.push_back(s.factor);
       }
     }
-    if (o.factors.size() >= 2 &&
-        *std::max_element(o.factors.begin(), o.factors.end()) >
-            *std::min_element(o.factors.begin(), o.factors.end())) {
+    if (o.factors.size() >= 2 && *std::max_element(o.factors.begin(), o.factors.end()) >
+                                     *std::min_element(o.factors.begin(), o.factors.end())) {
       o.fit = linalg::fitPowerLaw(o.factors, o.distances);
       o.fitted = true;
     } else {
@@ -87,8 +86,8 @@ std::string formatObservedOrders(const std::vector<ObservedOrder>& orders) {
       out << "not available (" << o.not_available << ")\n";
       continue;
     }
-    out << "p = " << -o.fit.slope << " +- " << o.fit.standard_error << " (expected "
-        << o.expected << "), between successive factors:";
+    out << "p = " << -o.fit.slope << " +- " << o.fit.standard_error << " (expected " << o.expected
+        << "), between successive factors:";
     for (double s : o.fit.successive) out << " " << -s;
     if (!o.factors_at_floor.empty()) {
       out << "; at the error floor, left out: factor";

@@ -28,12 +28,12 @@ double exponentDistanceFloor(const AveragedComparison& c, const periodic::HoverF
 struct ObservedOrder {
   int order = 1;
   std::string method, operating_point;
-  int expected = 1;                    ///< k: the theorem's order
-  std::vector<double> factors;         ///< used in the fit
-  std::vector<double> distances;       ///< at those factors
+  int expected = 1;               ///< k: the theorem's order
+  std::vector<double> factors;    ///< used in the fit
+  std::vector<double> distances;  ///< at those factors
   std::vector<double> factors_at_floor;
   bool fitted = false;
-  linalg::PowerLawFit fit;  ///< of distance against factor: observed order = -fit.slope
+  linalg::PowerLawFit fit;    ///< of distance against factor: observed order = -fit.slope
   std::string not_available;  ///< why there is no fit (fewer than two usable factors)
 };
 

@@ -54,9 +54,9 @@ void BM_FloquetCommand_DefaultComparison(benchmark::State& st) {
 }
 
 void BM_ConvergenceCommand_FrequencyStudy(benchmark::State& st) {
-  runInProcess(st, flapbody::app::registerConvergence,
-               {"convergence", kHawkmoth, "--omega-factors", "2,4,8,16,32", "--compare", "exact",
-                "--json"});
+  runInProcess(
+      st, flapbody::app::registerConvergence,
+      {"convergence", kHawkmoth, "--omega-factors", "2,4,8,16,32", "--compare", "exact", "--json"});
 }
 
 }  // namespace

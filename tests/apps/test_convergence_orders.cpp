@@ -37,8 +37,9 @@ using flapbody::test::RunResult;
 nlohmann::json runConvergence(const std::string& model, const std::string& extra,
                               const std::string& tag) {
   const RunResult r = flapbody::test::runCommand(
-      FLAPBODY_EXE, "convergence " + quoteShell(kSourceDir + "/" + model) + " " + extra +
-                        " --compare exact --json",
+      FLAPBODY_EXE,
+      "convergence " + quoteShell(kSourceDir + "/" + model) + " " + extra +
+          " --compare exact --json",
       std::string(FLAPBODY_TEST_TMP) + "/convergence_orders_" + tag, kRunTimeoutSeconds);
   EXPECT_EQ(r.status, 0) << r.err;
   return nlohmann::json::parse(r.out);
@@ -87,8 +88,8 @@ void expectTheoremOrders(const nlohmann::json& j, const std::vector<std::string>
     const std::string point = o["operating_point"];
     if (std::find(points.begin(), points.end(), point) == points.end()) continue;
     const int k = o["order"];
-    ASSERT_TRUE(o.contains("observed_order")) << "order " << k << " " << point << ": "
-                                              << o.value("not_available", "");
+    ASSERT_TRUE(o.contains("observed_order"))
+        << "order " << k << " " << point << ": " << o.value("not_available", "");
     EXPECT_EQ(o["expected_order"].get<int>(), k);
     const auto factors = o["factors"].get<std::vector<double>>();
     std::vector<double> distances;

@@ -1,12 +1,12 @@
 // fitPowerLaw against closed forms: exact power laws give their exponent with no error, a
 // power law that changes exponent shows it in the successive slopes, and a known perturbation
 // gives the standard error of ordinary least squares.
-#include "linalg/power_law_fit.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
+
+#include "linalg/power_law_fit.h"
 
 namespace {
 

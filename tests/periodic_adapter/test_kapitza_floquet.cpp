@@ -59,8 +59,8 @@ Eigen::Matrix2d mathieuMonodromy(double gravity) {
   Mathieu p{1, 0, 0, 1};
   const double T = 1 / kFrequency;
   ode::integrate_adaptive(
-      ode::make_controlled(kOdeintTol, kOdeintTol, ode::runge_kutta_dopri5<Mathieu>()), rhs, p,
-      0.0, T, T / 1000);
+      ode::make_controlled(kOdeintTol, kOdeintTol, ode::runge_kutta_dopri5<Mathieu>()), rhs, p, 0.0,
+      T, T / 1000);
   Eigen::Matrix2d phi;
   phi << p[0], p[1], p[2], p[3];
   return phi;
@@ -128,15 +128,16 @@ TEST_F(KapitzaFloquet, PendulumMultipliersAreTheMathieuPair) {
   const KapitzaCase& c = *case_;
   const Eigen::Matrix2d pendulum =
       c.phi_independent({c.theta, c.theta_dot}, {c.theta, c.theta_dot});
-  const Eigen::Vector2cd mu_independent = Eigen::EigenSolver<Eigen::Matrix2d>(pendulum).eigenvalues();
+  const Eigen::Vector2cd mu_independent =
+      Eigen::EigenSolver<Eigen::Matrix2d>(pendulum).eigenvalues();
   // Above Kapitza's threshold the upright pendulum is elliptic: |trace| < 2, a pair on the
   // unit circle (det = 1: no damping).
   ASSERT_LT(std::abs(pendulum.trace()), 2.0);
   int matched = 0;
   for (const FloquetMultiplier& mu : c.floquet.analysis.multipliers) {
     if (mu.neutral) continue;
-    const double d = std::min(std::abs(mu.mu - mu_independent[0]),
-                              std::abs(mu.mu - mu_independent[1]));
+    const double d =
+        std::min(std::abs(mu.mu - mu_independent[0]), std::abs(mu.mu - mu_independent[1]));
     std::cout << "mu = " << mu.mu << " +- " << mu.error << ", Mathieu pair " << mu_independent[0]
               << ", " << mu_independent[1] << ": nearest at " << d << "\n";
     EXPECT_LE(d, 3 * mu.error + kPhiFloor) << "mu = " << mu.mu;
