@@ -62,6 +62,20 @@ add_subdirectory(averaging)
 add_subdirectory(periodic)
 add_subdirectory(apps)
 
+# The whole library as one target: flapbody::flapbody after find_package(flapbody)
+# (docs/LIBRARY.md). Installed headers are included with their prefix, <flapbody/plugin/...>.
+add_library(flapbody_library INTERFACE)
+add_library(flapbody::flapbody ALIAS flapbody_library)
+set_target_properties(flapbody_library PROPERTIES EXPORT_NAME flapbody)
+foreach(part flapbody_linalg flapbody_plugin flapbody_averaging_core flapbody_averaging_adapter
+             flapbody_periodic_core flapbody_periodic_adapter)
+  if(TARGET ${part})
+    target_link_libraries(flapbody_library INTERFACE ${part})
+  endif()
+endforeach()
+target_include_directories(flapbody_library INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS flapbody_library EXPORT flapbodyTargets)
+
 if(FLAPBODY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -89,3 +103,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapbodyConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/flapbodyConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapbody)
 install(DIRECTORY urdf/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flapbody/urdf)
+# Beside the installed binary, where `flapbody report` and `flapbody view` look for them.
+install(FILES scripts/report_figures.py scripts/view_animation.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/flapbody)

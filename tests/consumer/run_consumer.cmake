@@ -1,12 +1,13 @@
-# ctest driver: install the build tree into a scratch prefix, configure and build the
-# consumer in Release against it, run it on the shipped hawkmoth.
+# ctest driver: install the build tree into a scratch prefix, then build in Release against it
+# the consumer program of docs/LIBRARY.md (its first ```cpp block, so the page's code is the
+# code that is compiled), and run it on the installed hawkmoth.
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run_consumer.cmake needs -D${v}=...")
   endif()
 endforeach()
 file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR}/src)
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -14,8 +15,24 @@ function(run)
   endif()
   message(STATUS "${out}")
 endfunction()
+file(READ ${SOURCE_DIR}/docs/LIBRARY.md page)
+string(FIND "${page}" "```cpp\n" begin)
+if(begin EQUAL -1)
+  message(FATAL_ERROR "docs/LIBRARY.md has no ```cpp block")
+endif()
+math(EXPR begin "${begin} + 7")
+string(SUBSTRING "${page}" ${begin} -1 rest)
+string(FIND "${rest}" "```" end)
+string(SUBSTRING "${rest}" 0 ${end} program)
+file(WRITE ${WORK_DIR}/src/main.cpp "${program}")
+configure_file(${SOURCE_DIR}/tests/consumer/CMakeLists.txt ${WORK_DIR}/src/CMakeLists.txt COPYONLY)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/build
+foreach(script report_figures.py view_animation.py)
+  if(NOT EXISTS ${WORK_DIR}/prefix/share/flapbody/${script})
+    message(FATAL_ERROR "the install has no share/flapbody/${script}")
+  endif()
+endforeach()
+run(${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer ${WORK_DIR}/prefix/share/flapbody/urdf/hawkmoth.urdf)
