@@ -59,6 +59,19 @@ if(TARGET flapbody_periodic_adapter)
                      nlohmann_json::nlohmann_json)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_tests.cmake)
+
+# Every repository file, section, equation and item that the code and the docs cite exists
+# (scripts/check_doc_citations.py). Debian's interpreter, as for python.pytest
+# (cmake/python.cmake): another python3 may come first on PATH.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module")
+endif()
+if(Python_EXECUTABLE)
+  add_test(NAME docs.citations
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_doc_citations.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.citations PROPERTIES TIMEOUT 120)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 endif()
