@@ -16,8 +16,8 @@ What counts as a citation, and when it exists:
     not tracked) are not checked, nor is anything inside a URL.
   - a relative Markdown link in a .md file ("[FLOQUET.md](../FLOQUET.md)"), from that file.
   - a numbered section, "docs/theory/AVERAGING.md §9.5" (also "AVERAGING.md §9.5", lists such
-    as "§7 and §5.3" or "§9.3-§9.4", and a bare "§4.3" in a file with § headings, which cites
-    itself): a heading of that file holds the number.
+    as "§7 and §5.3" or "§9.3-§9.4", and a bare section number in a file with § headings,
+    which cites itself): a heading of that file holds the number.
   - an equation number, "(A12)" of docs/theory/AVERAGING.md and "(M7)" of docs/theory/MODEL.md:
     a line of that file ends with the label (the equation's own line).
   - an item, "docs/theory/SIMBODY_ON_DEBIAN.md item 6" or "items 8, 10": that file has the
