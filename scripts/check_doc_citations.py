@@ -163,8 +163,8 @@ def find_events(repo, path, text):
     events = []
     for m in path_re.finditer(text):
         p = m.group(1)
-        while p.endswith("."):
-            p = p[:-1]
+        while p.endswith((".", "**")):  # a sentence's full stop, Markdown's bold
+            p = p[:-1] if p.endswith(".") else p[:-2]
         word = re.search(r"\S*$", text[max(0, m.start() - 300): m.start()]).group(0)
         if "://" in word:
             continue  # inside a URL
