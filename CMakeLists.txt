@@ -40,7 +40,8 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED CONFIG)
-find_package(urdfdom REQUIRED)          # item 4: Debian ships no version file
+# docs/theory/SIMBODY_ON_DEBIAN.md item 4: Debian's urdfdom ships no version file.
+find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)

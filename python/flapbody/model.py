@@ -25,7 +25,7 @@ def _run(args, progress=None):
 
 
 class Model:
-    """A flapbody model: a URDF with the flapbody extension (docs/MODEL_FORMAT.md).
+    """A flapbody model: a URDF with the flapbody extension (docs/MODEL_FILE.md).
 
     ``Model(path)`` reads and builds the model once to check it (flapbody.ModelError with the
     command's message if it is invalid); every analysis reads the file again, as the command
