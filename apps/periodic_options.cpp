@@ -129,6 +129,8 @@ nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::Hove
                            const ModelStructure& structure) {
   const auto& a = f.analysis;
   nlohmann::json j;
+  // Model evaluations of the monodromy and its step study, beside the orbit's `evaluations`.
+  j["floquet_evaluations"] = f.evaluations;
   std::vector<std::complex<double>> mu, ex;
   std::vector<double> err;
   std::vector<std::string> kinds;
