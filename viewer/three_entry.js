@@ -2,8 +2,8 @@
 // (global THREE): a page opened from file:// cannot load ES modules beside it.
 export {
   ArrowHelper, BoxGeometry, BufferAttribute, BufferGeometry, Color, CylinderGeometry,
-  DirectionalLight, DoubleSide, GridHelper, Group, HemisphereLight, Line, LineBasicMaterial,
-  LineDashedMaterial, Mesh, MeshStandardMaterial, PerspectiveCamera, Quaternion, REVISION, Scene,
-  Shape, ShapeGeometry, SphereGeometry, Vector2, Vector3, WebGLRenderer,
+  DirectionalLight, DoubleSide, Group, HemisphereLight, Line, LineBasicMaterial, LineSegments,
+  Mesh, MeshLambertMaterial, PerspectiveCamera, Quaternion, REVISION, Scene, Shape, ShapeGeometry,
+  SphereGeometry, Vector2, Vector3, WebGLRenderer,
 } from 'three';
 export { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';

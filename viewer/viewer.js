@@ -6,7 +6,9 @@
 // URL parameters fix a view for tests and stills: ?motion=1&t=0.25&paused=1 (t in periods).
 (function () {
   'use strict';
-  const startedAt = performance.now();
+  // Marks of the opening's phases (scripts/viewer_open_time.js reads them).
+  const mark = (phase) => performance.mark('flapbody:' + phase).startTime;
+  const startedAt = mark('scripts');
   const D = window.FLAPBODY_MOTION;
   const info = document.getElementById('info');
   const fail = (msg) => { info.textContent = msg; throw new Error(msg); };
@@ -19,10 +21,17 @@
   const params = new URLSearchParams(window.location.search);
 
   // ---- scene ----
+  // Two shader programs draw everything: one lit material (Lambert, every surface double-sided
+  // and blended) and one line material. Where WebGL runs on the CPU (SwiftShader), compiling a
+  // program is most of the time to the first frame, and a physically based one takes longest.
   const host = document.getElementById('view');
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
-  host.appendChild(renderer.domElement);
+  const pixelRatio = window.devicePixelRatio || 1;
+  const viewSize = () => [host.clientWidth || 800, host.clientHeight || 536];
+  // The canvas has its size before the context exists: a resize reallocates the drawing buffer.
+  const canvas = host.appendChild(document.createElement('canvas'));
+  [canvas.width, canvas.height] = viewSize().map((n) => Math.floor(n * pixelRatio));
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  mark('context');
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf4f5f7);
   const camera = new THREE.PerspectiveCamera(35, 1, L * 0.01, L * 200);
@@ -35,19 +44,30 @@
   const sun = new THREE.DirectionalLight(0xffffff, 1.5);
   sun.position.set(1, -2, 3);
   scene.add(sun);
-  const grid = new THREE.GridHelper(4 * L, 16, 0xb0b4bc, 0xd6d8dd);
-  grid.rotation.x = Math.PI / 2;  // three's grid lies in x-z; ours in x-y (z up)
-  grid.position.z = -1.2 * L;
-  scene.add(grid);
 
-  const quat = (a, i) => new THREE.Quaternion(a[i + 1], a[i + 2], a[i + 3], a[i]);  // (w,x,y,z)
+  const setQuat = (q, a, i) => q.set(a[i + 1], a[i + 2], a[i + 3], a[i]);  // stored (w,x,y,z)
   const place = (obj, pose) => {
     obj.position.set(pose[0], pose[1], pose[2]);
-    obj.quaternion.copy(quat(pose, 3));
+    setQuat(obj.quaternion, pose, 3);
   };
+  const lit = (color, opacity = 1) => new THREE.MeshLambertMaterial(
+    { color, opacity, side: THREE.DoubleSide, transparent: true });
   const lineMaterial = new THREE.LineBasicMaterial({ color: 0x777777 });
-  const lineOf = (points, material) =>
-    new THREE.Line(new THREE.BufferGeometry().setFromPoints(points), material || lineMaterial);
+  const geometryOf = (points) => new THREE.BufferGeometry().setFromPoints(points);
+  const lineOf = (points, material) => new THREE.Line(geometryOf(points), material || lineMaterial);
+  addGrid(4 * L, 16, -1.2 * L);
+
+  // A grid in the x-y plane (z up) below the model, its centre lines darker.
+  function addGrid(size, divisions, z) {
+    const minor = [], centre = [];
+    for (let k = 0; k <= divisions; ++k) {
+      const u = size * (k / divisions - 0.5), into = 2 * k === divisions ? centre : minor;
+      into.push(new THREE.Vector3(u, -size / 2, z), new THREE.Vector3(u, size / 2, z),
+                new THREE.Vector3(-size / 2, u, z), new THREE.Vector3(size / 2, u, z));
+    }
+    for (const [points, color] of [[minor, 0xd6d8dd], [centre, 0xb0b4bc]])
+      scene.add(new THREE.LineSegments(geometryOf(points), new THREE.LineBasicMaterial({ color })));
+  }
 
   // ---- geometry in the link frames ----
   const links = G.links.map(() => {
@@ -60,9 +80,8 @@
   addLines(links);
 
   function addShapes(links) {
-    const bodyMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7 });
-    const meshMaterial = new THREE.MeshStandardMaterial({ color: 0x8a6d4b, roughness: 0.7,
-                                                          side: THREE.DoubleSide });
+    // Double-sided also because mesh files do not all wind their triangles outward.
+    const bodyMaterial = lit(0x8a6d4b);
     for (const s of G.shapes) {
       let geo;
       if (s.kind === 'mesh') {
@@ -74,8 +93,7 @@
         geo = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[2], 32);
         geo.rotateX(Math.PI / 2);  // three's cylinder runs along y, URDF's along z
       } else geo = new THREE.SphereGeometry(1, 40, 20);
-      // Mesh files do not all wind their triangles outward: draw both sides.
-      const mesh = new THREE.Mesh(geo, s.kind === 'mesh' ? meshMaterial : bodyMaterial);
+      const mesh = new THREE.Mesh(geo, bodyMaterial);
       if (s.kind === 'ellipsoid' || s.kind === 'sphere') mesh.scale.set(s.size[0], s.size[1], s.size[2]);
       const holder = new THREE.Group();
       place(holder, s.origin);
@@ -89,9 +107,7 @@
     G.wings.forEach((w, i) => {
       const outline = w.leading.map((p) => new THREE.Vector2(p[0], p[1]))
         .concat(w.trailing.slice().reverse().map((p) => new THREE.Vector2(p[0], p[1])));
-      const material = new THREE.MeshStandardMaterial({
-        color: wingColors[i % wingColors.length], side: THREE.DoubleSide, transparent: true,
-        opacity: 0.8, roughness: 0.5 });
+      const material = lit(wingColors[i % wingColors.length], 0.8);
       links[w.link].add(new THREE.Mesh(new THREE.ShapeGeometry(new THREE.Shape(outline)), material));
       const edge = outline.map((p) => new THREE.Vector3(p.x, p.y, 0));
       edge.push(edge[0].clone());
@@ -109,18 +125,18 @@
       const half = (a.translation ? 0.3 : 0.6) * L;
       links[a.link].add(lineOf([p.clone().addScaledVector(d, -half), p.clone().addScaledVector(d, half)]));
     }
+    const dashed = new THREE.LineBasicMaterial({ color: 0x999999 });
     for (const sp of G.stroke_planes) {
-      const ring = [];
-      for (let k = 0; k <= 96; ++k) {
-        const phi = (2 * Math.PI * k) / 96;
-        ring.push(new THREE.Vector3(sp.radius * Math.cos(phi), sp.radius * Math.sin(phi), 0));
-      }
+      // Dashes of L/20 with gaps of L/30, each dash drawn as its chord.
+      const n = Math.max(12, Math.round((2 * Math.PI * sp.radius) / (L / 20 + L / 30)));
+      const at = (phi) => new THREE.Vector3(sp.radius * Math.cos(phi), sp.radius * Math.sin(phi), 0);
+      const dashes = [];
+      for (let k = 0; k < n; ++k) dashes.push(at((2 * Math.PI * k) / n), at((2 * Math.PI * (k + 0.6)) / n));
       const holder = new THREE.Group();
       holder.position.set(...sp.center);
       holder.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1),
                                            new THREE.Vector3(...sp.normal).normalize());
-      holder.add(lineOf(ring, new THREE.LineDashedMaterial({ color: 0x999999, dashSize: L / 20, gapSize: L / 30 })));
-      holder.children[0].computeLineDistances();
+      holder.add(new THREE.LineSegments(geometryOf(dashes), dashed));
       links[sp.link].add(holder);
     }
   }
@@ -136,9 +152,11 @@
     scene.add(line);
     return line;
   });
+  const liftHead = lit(0xc0392b);
   const arrows = G.wings.map(() => {
     const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), L, 0xc0392b,
                                     0.12 * L, 0.06 * L);
+    a.cone.material = liftHead;  // lit, as the other surfaces: no program of its own
     scene.add(a);
     return a;
   });
@@ -147,6 +165,7 @@
   const motions = D.motions;
   let current = 0;
   let t = 0;  // time since the motion's first frame [s]
+  let stale = true;  // the picture no longer shows t, the camera or the size
   const M = () => motions[current];
   const duration = (m) => m.frames.time[m.frames.time.length - 1] - m.frames.time[0];
   const locate = (m, time) => {  // i with time[i] <= time < time[i + 1], and the fraction
@@ -161,18 +180,22 @@
     const dt = ts[lo + 1] - ts[lo];
     return [lo, dt > 0 ? (time - ts[lo]) / dt : 0];
   };
-  const lerp3 = (a, b, i, f) => new THREE.Vector3(a[i] + f * (b[i] - a[i]), a[i + 1] + f * (b[i + 1] - a[i + 1]),
-                                                   a[i + 2] + f * (b[i + 2] - a[i + 2]));
+  // Posing runs every frame: it writes into these instead of allocating.
+  const lerp3 = (out, a, b, i, f) => out.set(a[i] + f * (b[i] - a[i]), a[i + 1] + f * (b[i + 1] - a[i + 1]),
+                                             a[i + 2] + f * (b[i + 2] - a[i + 2]));
+  const tip = new THREE.Vector3(), delta = new THREE.Vector3();
+  const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
+  const UP = new THREE.Vector3(0, 0, 1), DOWN = new THREE.Vector3(0, 0, -1);
   const tipAt = (m, time, w) => {
     const [i, f] = locate(m, time);
-    return lerp3(m.frames.tips[i], m.frames.tips[i + 1] || m.frames.tips[i], 3 * w, f);
+    return lerp3(tip, m.frames.tips[i], m.frames.tips[i + 1] || m.frames.tips[i], 3 * w, f);
   };
 
   // The camera follows the first drawn body, which a growing mode may carry away.
   const followed = links[G.shapes.length ? G.shapes[0].link : 0];
   const followedAt = new THREE.Vector3();
   function follow() {
-    const delta = followed.position.clone().sub(followedAt);
+    delta.subVectors(followed.position, followedAt);
     camera.position.add(delta);
     controls.target.add(delta);
     followedAt.copy(followed.position);
@@ -183,8 +206,8 @@
     const [i, f] = locate(m, time);
     const fr = m.frames, j = Math.min(i + 1, fr.time.length - 1);
     links.forEach((g, k) => {
-      g.position.copy(lerp3(fr.poses[i], fr.poses[j], 7 * k, f));
-      g.quaternion.slerpQuaternions(quat(fr.poses[i], 7 * k + 3), quat(fr.poses[j], 7 * k + 3), f);
+      lerp3(g.position, fr.poses[i], fr.poses[j], 7 * k, f);
+      g.quaternion.slerpQuaternions(setQuat(qa, fr.poses[i], 7 * k + 3), setQuat(qb, fr.poses[j], 7 * k + 3), f);
     });
     poseOverlays(m, time, i, j, f);
     follow();
@@ -204,8 +227,8 @@
       const lift = fr.force[i][3 * k + 2] + f * (fr.force[j][3 * k + 2] - fr.force[i][3 * k + 2]);
       const len = (Math.abs(lift) / (0.5 * D.weight)) * LIFT_SPAN * L;
       arrows[k].visible = len > 1e-3 * L;
-      arrows[k].position.copy(lerp3(fr.force_at[i], fr.force_at[j], 3 * k, f));
-      arrows[k].setDirection(new THREE.Vector3(0, 0, lift >= 0 ? 1 : -1));
+      lerp3(arrows[k].position, fr.force_at[i], fr.force_at[j], 3 * k, f);
+      arrows[k].setDirection(lift >= 0 ? UP : DOWN);
       arrows[k].setLength(Math.max(len, 1e-6), Math.min(0.12 * L, 0.5 * len), Math.min(0.06 * L, 0.25 * len));
     });
   }
@@ -223,14 +246,14 @@
   }
 
   function resize() {
-    const w = host.clientWidth || 800, h = host.clientHeight || 536;
-    renderer.setSize(w, h, false);
-    renderer.domElement.style.width = w + 'px';
-    renderer.domElement.style.height = h + 'px';
+    const [w, h] = viewSize();
+    renderer.setSize(Math.floor(w * pixelRatio), Math.floor(h * pixelRatio), false);
+    canvas.style.width = w + 'px';
+    canvas.style.height = h + 'px';
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
   }
-  window.addEventListener('resize', resize);
+  window.addEventListener('resize', () => { resize(); redraw(); });
   resize();
 
   // ---- controls ----
@@ -240,7 +263,7 @@
   let playing = params.get('paused') !== '1';
   playButton.textContent = playing ? 'pause' : 'play';
   playButton.onclick = () => { playing = !playing; playButton.textContent = playing ? 'pause' : 'play'; };
-  scrub.oninput = () => { t = (scrub.value / 1000) * duration(M()); };
+  scrub.oninput = () => { t = (scrub.value / 1000) * duration(M()); redraw(); };
   const motionBar = document.getElementById('motions');
   const buttons = motions.map((m, k) => {
     const b = document.createElement('button');
@@ -254,6 +277,7 @@
     current = k;
     t = Math.min(t, duration(M()));
     buttons.forEach((b, i) => b.classList.toggle('on', i === k));
+    redraw();
   }
   const wanted = params.get('motion');
   let start = 0;
@@ -261,24 +285,34 @@
   select(start);
   t = Math.min((parseFloat(params.get('t')) || 0) * M().period, duration(M()));
 
+  // Drawn only when something changed (playing, the slider, the camera, a motion, the size): a
+  // paused view then costs nothing, and a CPU renderer is free for the rest.
   let last = null;
+  function redraw() { stale = true; }
+  controls.addEventListener('change', redraw);
+  function draw() {
+    stale = false;
+    scrub.value = String(Math.round((1000 * t) / (duration(M()) || 1)));
+    pose(M().frames.time[0] + t);
+    controls.update();
+    renderer.render(scene, camera);
+  }
   function frame(now) {
     if (last !== null && playing) {
       const dur = duration(M());
       t += ((now - last) / 1000) * parseFloat(speed.value) * M().period;
       if (t > dur) t = dur > 0 ? t % dur : 0;
+      stale = true;
     }
     last = now;
-    scrub.value = String(Math.round((1000 * t) / (duration(M()) || 1)));
-    controls.update();
-    pose(M().frames.time[0] + t);
-    renderer.render(scene, camera);
+    if (stale) draw();
     window.requestAnimationFrame(frame);
   }
-  const builtAt = performance.now();
-  pose(M().frames.time[0] + t);
-  renderer.render(scene, camera);
-  const renderedAt = performance.now();
+  const builtAt = mark('scene');
+  draw();
+  const renderedAt = mark('render');
+  // By the second animation frame the first one has been composited.
+  window.requestAnimationFrame(() => window.requestAnimationFrame(() => mark('presented')));
   window.requestAnimationFrame(frame);
 
   // ---- what a test reads: the viewer's own count of frames and reversals per motion ----
@@ -293,5 +327,5 @@
     { three: THREE.REVISION, webgl: !!renderer.getContext(), motions: report,
       ms: { scripts_loaded: startedAt, scene_built: builtAt - startedAt,
             first_render: renderedAt - builtAt } });
-  window.flapbodyViewer = { report, setTime: (s) => { t = s; }, select };
+  window.flapbodyViewer = { report, setTime: (s) => { t = s; redraw(); }, select };
 })();

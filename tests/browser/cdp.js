@@ -8,6 +8,8 @@
 //   fs.writeFileSync('shot.png', await b.screenshot());
 //   b.errors();   // console errors, uncaught exceptions, failed loads so far
 //   await b.close();
+// b.command(method, params) sends any other DevTools command to the page (scripts/
+// viewer_open_time.js traces with it); b.trace(categories, run) records a trace around run().
 'use strict';
 const { spawn } = require('child_process');
 const fs = require('fs');
@@ -16,12 +18,13 @@ const path = require('path');
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-async function openBrowser(chromium, { width = 900, height = 640 } = {}) {
+async function openBrowser(chromium, { width = 900, height = 640, flags = [] } = {}) {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flapbody-chromium-'));
   const browser = spawn(chromium, [
     '--headless', '--no-sandbox', '--remote-debugging-pipe', '--no-first-run',
     '--use-angle=swiftshader', '--enable-unsafe-swiftshader', `--window-size=${width},${height}`,
-    '--user-data-dir=' + profile, 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
+    ...flags, '--user-data-dir=' + profile, 'about:blank'],
+    { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
   let log = '';
   browser.stdio[2].on('data', (d) => { log += d; });
   let nextId = 1, buffer = Buffer.alloc(0);
@@ -52,6 +55,22 @@ async function openBrowser(chromium, { width = 900, height = 640 } = {}) {
 
   return {
     log: () => log,
+    pid: browser.pid,
+    command: s,
+    async trace(categories, run) {
+      const before = events.length;
+      await send('Tracing.start', { traceConfig: { includedCategories: categories },
+                                    transferMode: 'ReportEvents' });
+      await run();
+      await send('Tracing.end');
+      for (;;) {
+        const done = events.slice(before).findIndex((e) => e.method === 'Tracing.tracingComplete');
+        if (done >= 0) break;
+        await sleep(50);
+      }
+      return events.slice(before).filter((e) => e.method === 'Tracing.dataCollected')
+        .flatMap((e) => e.params.value);
+    },
     async navigate(url, timeout = 20000) {
       const before = events.length;
       await s('Page.navigate', { url });
