@@ -1,8 +1,8 @@
 // How long a viewer folder takes to open in headless Chromium with software WebGL (SwiftShader,
 // as the browser tests draw): the median over several opens of the time from navigation to the
 // first frame, split into the phases the page marks (viewer/viewer.js, performance.mark):
-//   scripts    navigation -> viewer.js starts (index.html, three.min.js, motion.js loaded, parsed
-//              and run)
+//   scripts    navigation -> the viewer starts (index.html, three.min.js, motion.js and viewer.js
+//              loaded and run; the viewer starts after the page's load event)
 //   context    -> the WebGL context and the renderer exist
 //   scene      -> the scene of the first motion is built (geometry, materials)
 //   render     -> the first render() returns (shader programs compiled and linked)

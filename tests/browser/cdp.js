@@ -144,4 +144,17 @@ const CANVAS_STATS = (selector) => `(() => {
   return JSON.stringify({ off: off / (p.length / 4), colours: colours.size, px });
 })()`;
 
-module.exports = { openBrowser, checks, sleep, CANVAS_STATS };
+// Resolves with the viewer's self-test (viewer/viewer.js, #selftest) once the viewer has drawn
+// its first frame (it starts after the page's load event); rejects after 30 s or in a page
+// without a viewer.
+const VIEWER_READY = `new Promise((resolve, reject) => {
+  const t0 = Date.now();
+  (function poll() {
+    const text = document.getElementById('selftest').textContent;
+    if (text) resolve(text);
+    else if (Date.now() - t0 > 30000) reject(new Error('the viewer did not start within 30 s'));
+    else setTimeout(poll, 20);
+  })();
+})`;
+
+module.exports = { openBrowser, checks, sleep, CANVAS_STATS, VIEWER_READY };

@@ -8,7 +8,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { openBrowser, checks, sleep, CANVAS_STATS } = require('./cdp.js');
+const { openBrowser, checks, sleep, CANVAS_STATS, VIEWER_READY } = require('./cdp.js');
 
 const [chromium, reportDir, outDir] = process.argv.slice(2);
 if (!chromium || !reportDir || !outDir) {
@@ -46,6 +46,7 @@ async function main() {
   let rendered = null;
   for (const c of viewer) {
     try {
+      await browser.evaluate(VIEWER_READY, c.id);
       rendered = JSON.parse(await browser.evaluate(CANVAS_STATS('#view canvas'), c.id));
       break;
     } catch (e) { /* not the viewer's frame */ }

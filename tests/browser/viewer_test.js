@@ -14,7 +14,7 @@
 const fs = require('fs');
 const path = require('path');
 const vm = require('vm');
-const { openBrowser, checks, sleep, CANVAS_STATS } = require('./cdp.js');
+const { openBrowser, checks, sleep, CANVAS_STATS, VIEWER_READY } = require('./cdp.js');
 
 const [chromium, viewerDir, outDir, expectedMotions, toleranceArg] = process.argv.slice(2);
 if (!chromium || !viewerDir || !outDir) {
@@ -65,7 +65,7 @@ async function main() {
     await browser.navigate(url);
     console.log(`${pass} load: ${Date.now() - t0} ms`);
   }
-  const self = JSON.parse(await browser.evaluate("document.getElementById('selftest').textContent || '{}'"));
+  const self = JSON.parse(await browser.evaluate(VIEWER_READY));
   console.log('page timings (ms): ' + JSON.stringify(self.ms));
   check(self.webgl === true, 'WebGL context created (three.js r' + self.three + ')');
   check(Array.isArray(self.motions) && self.motions.length === data.motions.length,
