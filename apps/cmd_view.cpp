@@ -52,9 +52,24 @@ std::string findPython(const std::string& given) {
                            candidates.front() + "; scripts/install_deps.sh installs it)");
 }
 
+// The Python for --gif/--mp4, found before any work, and for --mp4 ffmpeg, which matplotlib's
+// FFMpegWriter runs (scripts/view_animation.py says the same when it runs alone).
+std::string animationPython(const ViewCli& o) {
+  if (o.gif.empty() && o.mp4.empty()) return "";
+  const std::string python = findPython(o.python);
+  const std::string has_ffmpeg =
+      " -c 'import sys, matplotlib.animation as a; sys.exit(0 if a.FFMpegWriter.isAvailable() "
+      "else 1)' >/dev/null 2>&1";
+  if (!o.mp4.empty() && std::system((shellQuote(python) + has_ffmpeg).c_str()) != 0)
+    throw std::invalid_argument(
+        "--mp4 needs ffmpeg (apt-get install ffmpeg); --gif needs only Pillow");
+  return python;
+}
+
 // scripts/view_animation.py draws the frames; it writes beside the target and the result is
 // renamed over it, so a failure leaves no partial file.
-void writeAnimation(const ViewCli& o, const std::string& target, const std::string& format) {
+void writeAnimation(const ViewCli& o, const std::string& python, const std::string& target,
+                    const std::string& format) {
   namespace fs = std::filesystem;
   const std::string figures = report::findFiguresScript("");
   const fs::path script = fs::path(figures).parent_path() / "view_animation.py";
@@ -63,7 +78,6 @@ void writeAnimation(const ViewCli& o, const std::string& target, const std::stri
     throw std::runtime_error("--" + format +
                              ": scripts/view_animation.py not found beside the "
                              "executable (see FLAPBODY_FIGURES_SCRIPT in docs/REPORT.md)");
-  const std::string python = findPython(o.python);
   const std::string part = target + ".partial-" + std::to_string(::getpid()) + "." + format;
   std::cerr << "view: drawing " << target << " with matplotlib" << std::endl;
   const std::string cmd = shellQuote(python) + " " + shellQuote(script.string()) + " " +
@@ -145,6 +159,7 @@ void run(const ViewCli& o) {
     throw std::invalid_argument("--periods " + std::to_string(o.periods) + ": must be 1..100");
   if (!o.gif.empty()) checkOutputPath("--gif", o.gif);
   if (!o.mp4.empty()) checkOutputPath("--mp4", o.mp4);
+  const std::string python = animationPython(o);
   {
     std::error_code ec;
     if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec))
@@ -165,8 +180,8 @@ void run(const ViewCli& o) {
     throw std::invalid_argument("--animation-motion " + std::to_string(o.animation_motion) +
                                 ": this view has " + std::to_string(c.motions.size()) + " motions");
   writeViewerFolder(o.out, c);
-  if (!o.gif.empty()) writeAnimation(o, o.gif, "gif");
-  if (!o.mp4.empty()) writeAnimation(o, o.mp4, "mp4");
+  if (!o.gif.empty()) writeAnimation(o, python, o.gif, "gif");
+  if (!o.mp4.empty()) writeAnimation(o, python, o.mp4, "mp4");
   nlohmann::json j;
   j["out"] = o.out;
   j["files"] = viewerFolderFiles();

@@ -13,6 +13,7 @@ packages=(
   python3-dask python3-distributed                      # flapbody.sweep on Dask
   clang libclang-rt-14-dev  # libFuzzer and clang's ASan/UBSan runtimes (scripts/run_fuzz.sh)
   chromium                  # the viewer's browser test (docs/VIEW.md)
+  ffmpeg                    # flapbody view --mp4 (matplotlib's FFMpegWriter) and its test
 )
 missing=()
 for p in "${packages[@]}"; do

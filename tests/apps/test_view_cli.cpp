@@ -1,7 +1,8 @@
 // `flapbody view` as a command: what it writes for a simulation, checked against the run's own
 // facts (frames = samples per wingbeat times wingbeats, plus the start; the stroke reversals a
-// simulation of two wingbeats makes, four per wing-pair wingbeat), and its refusals of bad
-// input: a message naming the option and value, exit status 1, nothing written.
+// simulation of two wingbeats makes, four per wing-pair wingbeat); the GIF and MP4 of one
+// wingbeat, counted from the files; and its refusals of bad input: a message naming the option
+// and value, exit status 1, nothing written.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -83,6 +84,55 @@ TEST(ViewCli, GifOfTheOrbitHasOneFramePerTwentiethOfASecond) {
   EXPECT_EQ(n.out, "40\n");
   for (const auto& e : std::filesystem::directory_iterator(dir))  // no partial file left
     EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
+}
+
+bool haveFfmpeg() {
+  return std::system("ffmpeg -version >/dev/null 2>&1") == 0 &&
+         std::system("ffprobe -version >/dev/null 2>&1") == 0;
+}
+
+// --mp4: one wingbeat of the orbit at the default slow motion is 2 s of video at 20 frames per
+// second, 40 frames of the script's 6.4 x 4.8 in figure at 100 dpi; ffprobe decodes the file
+// and counts them.
+TEST(ViewCli, Mp4OfTheOrbitIsTwoSecondsOfFortyFrames) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  if (!haveFfmpeg()) GTEST_SKIP() << "no ffmpeg (scripts/install_deps.sh installs it)";
+  const std::string dir = scratch();
+  const auto r = runCommand(kExe,
+                            "view " + quoteShell(kModel) + " --no-mode -o " +
+                                quoteShell(dir + "/v") + " --mp4 " + quoteShell(dir + "/hover.mp4"),
+                            dir + "/run", 300);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto probe = runCommand("ffprobe",
+                                "-v error -count_frames -select_streams v:0 -show_entries "
+                                "stream=codec_name,width,height,nb_read_frames,duration -of json " +
+                                    quoteShell(dir + "/hover.mp4"),
+                                dir + "/probe", 60);
+  ASSERT_EQ(probe.status, 0) << probe.err;
+  const nlohmann::json video = nlohmann::json::parse(probe.out)["streams"].at(0);
+  EXPECT_EQ(video["codec_name"], "h264");
+  EXPECT_EQ(video["nb_read_frames"], "40");
+  EXPECT_NEAR(std::stod(video["duration"].get<std::string>()), 2.0, 1e-6);
+  EXPECT_EQ(video["width"], 640);
+  EXPECT_EQ(video["height"], 480);
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no partial file left
+    EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
+}
+
+// Without ffmpeg (here: not on the PATH) --mp4 stops before any work, says what to install,
+// and writes nothing.
+TEST(ViewCli, Mp4WithoutFfmpegStopsBeforeAnyWork) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  const std::string dir = scratch();
+  const auto r = runCommand("/usr/bin/env",
+                            "PATH=" + quoteShell(dir) + " " + quoteShell(kExe) + " view " +
+                                quoteShell(kModel) + " --no-mode -o " + quoteShell(dir + "/v") +
+                                " --mp4 " + quoteShell(dir + "/hover.mp4"),
+                            dir + "/run", 120);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--mp4 needs ffmpeg (apt-get install ffmpeg)"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/v"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/hover.mp4"));
 }
 
 TEST(ViewCli, BadInputIsRefusedAndNothingIsWritten) {
