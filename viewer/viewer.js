@@ -6,8 +6,8 @@
 // URL parameters fix a view for tests and stills: ?motion=1&t=0.25&paused=1 (t in periods).
 (function () {
   'use strict';
-  // The viewer starts once the page has loaded: while a page loads the browser keeps redrawing
-  // its loading indicator, and where WebGL runs on the CPU that competes with the first frame.
+  // The viewer starts once the page has loaded: while a page loads the browser keeps compositing
+  // frames (its loading indicator), and where WebGL runs on the CPU they delay the first frame.
   window.addEventListener('load', () => setTimeout(start, 0));
 
   function start() {
