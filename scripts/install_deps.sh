@@ -18,6 +18,7 @@ test_packages=(
   python3-dask python3-distributed                      # flapbody.sweep on Dask
   clang libclang-rt-14-dev  # libFuzzer and clang's ASan/UBSan runtimes (scripts/run_fuzz.sh)
   chromium                  # the viewer's browser test (docs/VIEW.md)
+  ffmpeg                    # flapbody view --mp4 (matplotlib's FFMpegWriter) and its test
 )
 case "${1:-all}" in
   all) packages=("${main_packages[@]}" "${test_packages[@]}") ;;
