@@ -284,6 +284,13 @@ def print_table(P, res, var):
               (method, ", ".join("%.4g%+.4gi" % (x[0], x[1]) for x in e)))
 
 
+def print_variant_eigenvalues(var):
+    for method in ["exact", "one-sided", "smoothed"]:
+        e = var[method]["eigenvalues_symmetric"]
+        print("decoupled variant %-9s symmetric eigenvalues: %s" %
+              (method, ", ".join("%.4g%+.4gi" % (x[0], x[1]) for x in e)))
+
+
 def check(PV, var):
     """Closed forms that hold exactly on the decoupled variant, against flapbody's values."""
     n = var["smoothed"]["n"]
@@ -362,20 +369,24 @@ def derive():
 def check_derivation(P):
     log("deriving (P2)-(P7) with sympy (minutes)")
     out, (x0, a, p, rho, C, al, n, mv, IF, Ith, amp, syms) = derive()
-    vals = {x0: P["x0"], a: P["a"], p: P["p"], rho: P["rho"], C: P["C_La"], al: P["alpha_m"],
-            n: 18.5, mv: P["m_v"], IF: P["I_F"], Ith: P["I_theta"], amp: 172.0}
-    for (kr, kc), sym in syms.items():
-        vals[sym] = P.get("I_%d%d" % (kr, kc), 0.0)
-    coded = decoupled_smoothed(P, 18.5, 172.0)
     bad = 0
-    for ij, expr in sorted(out.items()):
-        v = float(expr.subs(vals))
-        ref = coded.get(ij, 0.0)
-        ok = abs(v - ref) <= 1e-9 * max(1.0, abs(ref))
-        bad += not ok
-        if expr != 0 or not ok:
-            print("  A_%d%d = %s -> %.8g (coded %.8g) %s" % (ij + (expr, v, ref, "ok" if ok else
-                                                                  "MISMATCH")))
+    # The model's points, and points off the quarter chord (where (P6), (P7) do not vanish).
+    for points in [(P["x0"], P["a"], P["p"]), (0.35, 0.7, 0.2)]:
+        Q = dict(P, x0=points[0], a=points[1], p=points[2])
+        vals = {x0: Q["x0"], a: Q["a"], p: Q["p"], rho: Q["rho"], C: Q["C_La"], al: Q["alpha_m"],
+                n: 18.5, mv: Q["m_v"], IF: Q["I_F"], Ith: Q["I_theta"], amp: 172.0}
+        for (kr, kc), sym in syms.items():
+            vals[sym] = Q.get("I_%d%d" % (kr, kc), 0.0)
+        coded = decoupled_smoothed(Q, 18.5, 172.0)
+        print("\nDerivation at x0, a, p = %g, %g, %g:" % points)
+        for ij, expr in sorted(out.items()):
+            v = float(expr.subs(vals))
+            ref = coded.get(ij, 0.0)
+            ok = abs(v - ref) <= 1e-9 * max(1.0, abs(ref))
+            bad += not ok
+            if expr != 0 or not ok:
+                print("  A_%d%d = %s -> %.8g (coded %.8g) %s" %
+                      (ij + (expr, v, ref, "ok" if ok else "MISMATCH")))
     return bad
 
 
@@ -394,6 +405,7 @@ def main():
         sys.exit("paper_eq20: no model file %s (--model)" % args.model)
     P, res, PV, var = run_all(args.flapbody, args.model)
     print_table(P, res, var)
+    print_variant_eigenvalues(var)
     failed = check(PV, var)
     if args.derive:
         failed += check_derivation(P)
