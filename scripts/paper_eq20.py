@@ -22,8 +22,10 @@ their defaults of docs/theory/MODEL.md §5 when absent); nothing is typed in exc
 printed numbers and coefficients.
 
 --check: exit 1 when a closed form that holds exactly for the decoupled variant (the exact
-pullback's (A14), (A15); the smoothed series' (A13), (P3), (P4)) disagrees with flapbody's value
-by more than flapbody's own error estimate (plus 1e-9 relative for rounding).
+pullback's and the one-sided series' (A14), (A15); the smoothed series' (A13), (P3), (P4),
+(P7)) disagrees with flapbody's value
+by more than flapbody's own error estimate (plus 1e-9 of the entry, or of its row where the
+closed form is zero, for rounding).
 --derive: re-derive (P2)-(P7) symbolically (sympy, a few minutes) and compare with the coded forms.
 Progress goes to stderr, the table to stdout.
 """
@@ -176,7 +178,8 @@ def exact_decoupled(P, amp):
     """(A14), (A15) at flap-rate amplitude amp (exact pullback, body coupling dropped)."""
     s, c = math.sin(P["alpha_m"]), math.cos(P["alpha_m"])
     k = P["rho"] * P["C_La"] * amp / math.pi
-    return {(4, 4): -k * c * c * P["I_11"] / P["m_v"], (5, 5): -2 * k * s * s * P["I_31"] / P["I_F"]}
+    return {(4, 4): -k * c * c * P["I_11"] / P["m_v"],
+            (5, 5): -2 * k * s * s * P["I_31"] / P["I_F"]}
 
 
 def amplitude(P, U):
@@ -308,12 +311,15 @@ def check(PV, var):
               exact_decoupled(PV, amp_series)[(5, 5)]),
              ("smoothed A_44 (A13)", var["smoothed"], (4, 4), a13),
              ("smoothed A_55 (P3)", var["smoothed"], (5, 5), closed[(5, 5)]),
-             ("smoothed A_56 (P4)", var["smoothed"], (5, 6), closed[(5, 6)])]
+             ("smoothed A_56 (P4)", var["smoothed"], (5, 6), closed[(5, 6)]),
+             ("smoothed A_66 (P7)", var["smoothed"], (6, 6), closed[(6, 6)])]
     failed = 0
     print("\nChecks on the decoupled variant (closed form exact there):")
     for name, res, ij, value in cases:
         got, err = entry(res, ij), entry(res, ij, err=True)
-        tol = err + 1e-9 * abs(value)
+        # Rounding: relative to the entry, or to its row where the closed form is zero.
+        row = max(abs(v) for v in res["A_symmetric"][ij[0] - 1])
+        tol = err + 1e-9 * max(abs(value), row)
         ok = abs(got - value) <= tol
         failed += not ok
         print("  %-22s flapbody %.10g +- %.2g, closed form %.10g, |diff| %.2g: %s" %
@@ -325,7 +331,8 @@ def derive():
     """(P2)-(P7) from the strip model (MODEL.md §5) with a diagonal mass matrix."""
     import sympy as sp
     th, ph, z, w, phd, thd = sp.symbols("theta phi z w phidot thetadot")
-    r, c, x0, a, p, rho, C, al, sig, n = sp.symbols("r c x0 a p rho C_La alpha_m sigma n", real=True)
+    r, c, x0, a, p, rho, C, al, sig, n = sp.symbols("r c x0 a p rho C_La alpha_m sigma n",
+                                                     real=True)
     mv, IF, Ith, g, amp = sp.symbols("m_v I_F I_theta g Phidot", positive=True)
 
     def Ry(b):
