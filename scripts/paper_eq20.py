@@ -3,6 +3,7 @@
 "The paper's closed forms evaluated").
 
     /usr/bin/python3 scripts/paper_eq20.py [--flapbody EXE] [--model URDF] [--check] [--derive]
+                                           [--wing-mass-factors 1,0.5,0.25]
 
 Prints, per entry of the first-order Jacobian in the paper's coordinates (z, phi, theta, w,
 phi-dot, theta-dot):
@@ -27,7 +28,8 @@ pullback's and the one-sided series' (A14), (A15); the smoothed series' (A13), (
 by more than flapbody's own error estimate (plus 1e-9 of the entry, or of its row where the
 closed form is zero, for rounding).
 --derive: re-derive (P2)-(P7) symbolically (sympy, a few minutes) and compare with the coded forms.
-Progress goes to stderr, the table to stdout.
+--wing-mass-factors: the smoothed series with the wings' mass and inertia scaled (the paper's
+wing-mass limit at a fixed flap-rate amplitude). Progress goes to stderr, the tables to stdout.
 """
 import argparse
 import json
@@ -206,6 +208,40 @@ def variant_model(model, path):
             for key in ["ixy", "ixz", "iyz"]:
                 inertia.set(key, "0")
     tree.write(path)
+
+
+def scaled_wing_model(model, path, factor):
+    """The model with each wing's mass and inertia scaled by factor (same planform, same
+    centre of mass): the paper's wing-mass limit m_w -> 0 taken at a fixed flap-rate amplitude."""
+    tree = ET.parse(model)
+    wing_links = {w.get("link") for w in tree.getroot().iter("{%s}wing" % FLAPBODY_NS)}
+    for link in tree.getroot().iter("link"):
+        if link.get("name") in wing_links:
+            inertial = link.find("inertial")
+            mass = inertial.find("mass")
+            mass.set("value", repr(float(mass.get("value")) * factor))
+            inertia = inertial.find("inertia")
+            for key, value in inertia.attrib.items():
+                inertia.set(key, repr(float(value) * factor))
+    tree.write(path)
+
+
+def wing_mass_scan(exe, model, factors):
+    """Smoothed-series entries at each model's eq.-19 torque against the wing-mass factor."""
+    print("\nWing mass and inertia scaled (smoothed series at each model's eq.-19 torque, "
+          "default n):")
+    print("| factor | " + " | ".join("A_%d%d" % ij for ij in ENTRIES) + " | largest eigenvalue |")
+    print("|" + "---|" * (len(ENTRIES) + 2))
+    with tempfile.TemporaryDirectory() as tmp:
+        for factor in factors:
+            path = os.path.join(tmp, "wing_mass_%g.urdf" % factor)
+            scaled_wing_model(model, path, factor)
+            U = run_json(exe, ["info", path])["U_trim_eq19"]
+            res = run_json(exe, ["stability", path, "--method", "series", "--smoothing",
+                                 "smoothed", "--U", repr(U)])
+            top = max(e[0] for e in res["eigenvalues_symmetric"])
+            print("| %g | " % factor + " | ".join(fmt(entry(res, ij)) for ij in ENTRIES) +
+                  " | %s |" % fmt(top))
 
 
 def paper_eigenvalues():
@@ -405,6 +441,8 @@ def main():
     ap.add_argument("--model", default=os.path.join(here, "..", "urdf", "hawkmoth.urdf"))
     ap.add_argument("--check", action="store_true")
     ap.add_argument("--derive", action="store_true")
+    ap.add_argument("--wing-mass-factors", default="",
+                    help="comma-separated factors on the wing mass and inertia (slow: 20 s each)")
     args = ap.parse_args()
     if not os.access(args.flapbody, os.X_OK):
         sys.exit("paper_eq20: no flapbody executable at %s (--flapbody)" % args.flapbody)
@@ -414,6 +452,9 @@ def main():
     print_table(P, res, var)
     print_variant_eigenvalues(var)
     failed = check(PV, var)
+    if args.wing_mass_factors:
+        wing_mass_scan(args.flapbody, args.model,
+                       [float(f) for f in args.wing_mass_factors.split(",")])
     if args.derive:
         failed += check_derivation(P)
     if args.check and failed:
