@@ -22,11 +22,14 @@ properties) or from the model file (gravity, air density, pitch axis, velocity a
 their defaults of docs/theory/MODEL.md §5 when absent); nothing is typed in except the paper's
 printed numbers and coefficients.
 
---check: exit 1 when a closed form that holds exactly for the decoupled variant (the exact
-pullback's and the one-sided series' (A14), (A15); the smoothed series' (A13), (P3), (P4),
-(P7)) disagrees with flapbody's value
-by more than flapbody's own error estimate (plus 1e-9 of the entry, or of its row where the
-closed form is zero, for rounding).
+An independent re-computation of the smoothed series on jets (scripts/smoothed_series_jets.py)
+is compared with flapbody's entry by entry, and repeated with one ingredient of the body coupling
+changed at a time (the paper's pitch equation, Y not smoothed, ...).
+
+--check: exit 1 when the re-computation, or a closed form that holds exactly for the decoupled
+variant (the exact pullback's and the one-sided series' (A14), (A15); the smoothed series' (A13),
+(P3), (P4), (P7)), disagrees with flapbody's value by more than flapbody's own error estimate
+(plus 1e-9 of the entry, or of its row where the closed form is zero, for rounding).
 --derive: re-derive (P2)-(P7) symbolically (sympy, a few minutes) and compare with the coded forms.
 --wing-mass-factors: the smoothed series with the wings' mass and inertia scaled (the paper's
 wing-mass limit at a fixed flap-rate amplitude). Progress goes to stderr, the tables to stdout.
@@ -41,6 +44,9 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import smoothed_series_jets as jets  # noqa: E402
 
 FLAPBODY_NS = "https://flapbody.github.io/urdf-extension/1"
 ET.register_namespace("flapbody", FLAPBODY_NS)  # flapbody reads its elements under this prefix
@@ -97,6 +103,13 @@ def model_parameters(exe, model):
     # The paper's k: its hinge line's distance behind the leading edge (a length). The
     # equivalent of flapbody's hinge at x0 c(r) in the strip integrals: k I_11 = x0 I_12.
     P["k"] = P["x0"] * P["I_12"] / P["I_11"]
+    # For the independent re-computation (scripts/smoothed_series_jets.py): one wing's plate.
+    xx, yy, zz, xy, xz, yz = wing_link["inertia_xx_yy_zz_xy_xz_yz"]
+    P["wing_com"] = list(wing_link["com"])
+    P["wing_inertia"] = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
+    P["m_b"] = body["mass"]
+    P["lambda"], P["gamma"] = info["wings"][0]["lambda"], info["wings"][0]["gamma"]
+    P["R"] = info["wings"][0]["length"]
     P["sources"] = {
         "C_La, I_kl, I_F, m_v, omega, k_L, U_trim_eq19": "flapbody info --json",
         "m_w, r_cg, I_yb, I_theta": "flapbody info --json (links' mass properties)",
@@ -330,6 +343,51 @@ def print_variant_eigenvalues(var):
               (method, ", ".join("%.4g%+.4gi" % (x[0], x[1]) for x in e)))
 
 
+def check_coupled(P, res):
+    """The jet re-computation of the smoothed series against flapbody's, entry by entry."""
+    sm = res["smoothed"]
+    A = jets.smoothed_jacobian(P, sm["evaluated_at"]["U"], P["omega"], sm["n"])
+    F, E = np.array(sm["A"]), np.array(sm["A_error"])
+    row = np.abs(F).max(axis=1, keepdims=True)
+    ratio = np.abs(A - F) / (E + 1e-9 * np.maximum(np.abs(F), row))
+    i = np.unravel_index(np.argmax(ratio), ratio.shape)
+    ok = ratio.max() <= 1.0
+    print("\nIndependent re-computation of the smoothed series (jets, all 64 entries of A): "
+          "largest |diff| / (error estimate + rounding) = %.3g at (%d, %d) (jets %.10g, flapbody "
+          "%.10g): %s" % (ratio.max(), i[0] + 1, i[1] + 1, A[i], F[i], "ok" if ok else "FAILED"))
+    return 0 if ok else 1
+
+
+def coupled_ablations(P, res):
+    """Which ingredient of the body coupling makes each entry (jets, flapbody's U and n)."""
+    sm = res["smoothed"]
+    U, n = sm["evaluated_at"]["U"], sm["n"]
+    xx, yy, zz = (P["wing_inertia"][k][k] for k in range(3))
+    on_axis = dict(P, wing_com=[0.0, P["wing_com"][1], 0.0])
+    cases = [("full model (= flapbody)", P, ()),
+             ("paper's pitch row (eq. 2)", P, ("paper_pitch_row",)),
+             ("Y not smoothed", P, ("no_smoothed_Y",)),
+             ("no mixed branches", P, ("no_mixed",)),
+             ("centre of mass on the axis", on_axis, ()),
+             ("and no product of inertia",
+              dict(on_axis, wing_inertia=[[xx, 0, 0], [0, yy, 0], [0, 0, zz]]), ())]
+    print("\nThe smoothed series with one ingredient changed (jets; U = %.6g N m, n = %.4g s):"
+          % (U, n))
+    print("| case | " + " | ".join("A_%d%d" % ij for ij in ENTRIES) + " | largest eigenvalue |")
+    print("|" + "---|" * (len(ENTRIES) + 2))
+    for name, Q, terms in cases:
+        S = jets.symmetric_block(jets.smoothed_jacobian(Q, U, P["omega"], n, terms))
+        print("| %s | " % name + " | ".join(fmt(S[i - 1, j - 1]) for i, j in ENTRIES) +
+              " | %s |" % fmt(max(np.linalg.eigvals(S).real)))
+    # Leading term of A_66: the pitch inertia changes with phi through the wing's product of
+    # inertia about the hinge, I_xy^o = I_xy - m_w x_cg y_cg (W frame), with the sign of cos(eta).
+    ixy_o = P["wing_inertia"][0][1] - P["m_w"] * P["wing_com"][0] * P["wing_com"][1]
+    amp = amplitude(P, U)
+    lead = 4 * n / math.pi * amp ** 2 * math.cos(P["alpha_m"]) * ixy_o / P["I_theta"]
+    print("A_66 leading term (4n/pi) Phi^2 cos(alpha_m) I_xy^o / I_theta = %.4g (I_xy^o = %.4g "
+          "kg m^2); flapbody %.4g" % (lead, ixy_o, entry(sm, (6, 6))))
+
+
 def check(PV, var):
     """Closed forms that hold exactly on the decoupled variant, against flapbody's values."""
     n = var["smoothed"]["n"]
@@ -452,6 +510,8 @@ def main():
     print_table(P, res, var)
     print_variant_eigenvalues(var)
     failed = check(PV, var)
+    failed += check_coupled(P, res)
+    coupled_ablations(P, res)
     if args.wing_mass_factors:
         wing_mass_scan(args.flapbody, args.model,
                        [float(f) for f in args.wing_mass_factors.split(",")])
