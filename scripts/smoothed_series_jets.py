@@ -22,7 +22,10 @@ import itertools
 import math
 
 import numpy as np
-from scipy.special import beta as beta_fn
+
+
+def beta_fn(a, b):  # the Beta function for positive arguments (no scipy needed)
+    return math.exp(math.lgamma(a) + math.lgamma(b) - math.lgamma(a + b))
 
 # (r, c) fitting grid: the strip quantities are polynomials of degree 3 in r and 4 in c, so
 # any 4 x 5 grid fits them exactly; nodes symmetric about 0 keep the fit well conditioned.
