@@ -71,6 +71,13 @@ if(Python_EXECUTABLE)
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_doc_citations.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(docs.citations PROPERTIES TIMEOUT 120)
+  # The paper's printed eq. 20 against flapbody's smoothed series and the closed forms the docs
+  # claim it reproduces (docs/AVERAGING_HAWKMOTH.md).
+  add_test(NAME scripts.paper_eq20
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/paper_eq20.py
+                   --flapbody $<TARGET_FILE:flapbody> --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(scripts.paper_eq20 PROPERTIES TIMEOUT 600)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
