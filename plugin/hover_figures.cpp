@@ -1,5 +1,6 @@
 #include "plugin/hover_figures.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace flapbody {
@@ -25,6 +26,9 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
 
   const double sa = std::sin(h.alpha_m), ca = std::cos(h.alpha_m);
   double lift_sum = 0;  // sum_w C_La,w * I_21 of one wing
+  // sum over the actuated wings of C_La,w I_21,w / I_F,w^2: each flaps at U / (I_F,w omega)
+  double lift_per_inertia = 0;
+  const auto& actuated = model.getActuatedNames();
   for (int w = 0; w < h.num_wings; ++w) {
     const WingInfo& wing = model.getWing(w);
     const BetaPlanform& p = *wing.planform;
@@ -40,7 +44,12 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
       h.lift_slope = wing.lift_slope;
       h.aspect_ratio = p.getAspectRatio();
     }
-    h.I_F += M(wing.flap_u, wing.flap_u);
+    const double I_F_wing = M(wing.flap_u, wing.flap_u);
+    h.I_F += I_F_wing;
+    const bool flap_actuated =
+        std::find(actuated.begin(), actuated.end(), wing.description->flap_joint) != actuated.end();
+    if (flap_actuated && I_F_wing > 0)
+      lift_per_inertia += wing.lift_slope * 0.5 * p.calcChordMoment(2, 1) / (I_F_wing * I_F_wing);
     const double m_areal = wing.mass / p.getArea();
     const double x0 = wing.description->pitch_axis;
     const double Ix = m_areal * 0.5 * p.calcChordMoment(2, 1);
@@ -58,8 +67,17 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
   if (h.k_L > 0) {
     h.flap_rate_amplitude = std::sqrt(2 * h.gravity / h.k_L);
     h.flap_amplitude = h.flap_rate_amplitude / h.omega;
-    h.U_trim_eq19_total = h.I_F * h.omega * h.flap_rate_amplitude;
-    h.U_trim_eq19 = h.num_actuated > 0 ? h.U_trim_eq19_total / h.num_actuated : 0;
+    // One U on every actuated flap: the weight is the sum of each wing's lift at its own
+    // amplitude, m_v g = sum_w (rho C_La,w I_21,w sc / 2) (U / (I_F,w omega))^2 / 2. For n equal
+    // wings this is U = I_F omega sqrt(2 g / k_L) / n, the paper's law per joint.
+    const double k_per_inertia = h.air_density * lift_per_inertia * sc / (2 * h.m_v);
+    if (k_per_inertia > 0) {
+      h.U_trim_eq19 = h.omega * std::sqrt(2 * h.gravity / k_per_inertia);
+      h.U_trim_eq19_total = h.U_trim_eq19 * h.num_actuated;
+    } else {  // no wing on an actuated flap: the lumped law
+      h.U_trim_eq19_total = h.I_F * h.omega * h.flap_rate_amplitude;
+      h.U_trim_eq19 = h.num_actuated > 0 ? h.U_trim_eq19_total / h.num_actuated : 0;
+    }
   }
   return h;
 }

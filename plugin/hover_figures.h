@@ -5,7 +5,12 @@
 //   U_trim = sqrt(2 g I_F^2 omega^2 / k_L),  k_L = rho C_La I_21 sin(alpha_m) cos(alpha_m) / (2
 //   m_v)
 // (U_trim is the total over both wings; per actuated joint it is divided by their number),
-// and the flapping-rate amplitude it produces, sqrt(2 g / k_L).
+// and the flapping-rate amplitude it produces, sqrt(2 g / k_L). Wings of different sizes on
+// one input U per joint (fore and hind wings) flap at different amplitudes U / (I_F,w omega):
+// the trim law is then the one that sums each wing's lift at its own amplitude,
+//   U = omega sqrt(2 g / sum_w (k_L,w / I_F,w^2)),  k_L,w = rho C_La,w I_21,w sin cos / (2 m_v),
+// which for n equal wings is the paper's U_trim / n, and in which a wing without area counts
+// for nothing.
 //
 // I_F is taken from the built model itself: the diagonal of the mass matrix at the flap
 // mobility (the inertia of everything outboard of the flap joint about its axis) at phi = 0
