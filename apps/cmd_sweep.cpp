@@ -14,6 +14,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/sweep_element_parameters.h"
 #include "apps/sweep_journal.h"
 #include "apps/sweep_plan.h"
 #include "apps/sweep_runner.h"
@@ -123,6 +124,8 @@ void checkSettings(const SweepCli& o, const SweepPlan& plan) {
         plan.settings.construction == averaging::SeriesConstruction::OneSided)
       throw std::invalid_argument("--param n sweeps the smoothed construction, not one-sided");
   }
+  if (name == "U" && !o.U.empty())
+    throw std::invalid_argument("--param U and --U " + o.U + ": give only one");
   averaging::AveragingSettings settings = plan.settings;
   if (name == "n") settings.smoothing = plan.from;
   const FlapModel model = FlapModel::build(plan.model.description);
@@ -147,10 +150,9 @@ std::string formatStatusRow(const nlohmann::json& j) {
   double max_re = -INFINITY;
   for (const auto& e : j["eigenvalues"]) max_re = std::max(max_re, e[0].get<double>());
   // At a given U (--U) a point is evaluated, not trimmed: its U is under evaluated_at.
-  const double U = j.contains("U_trim") ? j["U_trim"].get<double>()
-                                        : j["evaluated_at"]["U"].get<double>();
-  row << std::setw(13) << U << std::setw(13) << max_re << "  "
-      << j["verdict"].get<std::string>();
+  const double U =
+      j.contains("U_trim") ? j["U_trim"].get<double>() : j["evaluated_at"]["U"].get<double>();
+  row << std::setw(13) << U << std::setw(13) << max_re << "  " << j["verdict"].get<std::string>();
   if (j.contains("floquet")) {
     const auto& f = j["floquet"];
     if (f["status"] == "ok")
@@ -263,7 +265,7 @@ SweepPlan makeSweepPlan(const SweepCli& o) {
   checkRange(o);
   SweepPlan plan;
   plan.model = readSweepModel(o.model);
-  plan.parameter = &findSweepParameter(plan.model, o.param);
+  plan.parameter = std::make_shared<const SweepParameter>(findSweepParameter(plan.model, o.param));
   checkSweepDomain(*plan.parameter, o.from, "--from");
   checkSweepDomain(*plan.parameter, o.to, "--to");
   plan.from = o.from;
@@ -283,8 +285,13 @@ CLI::App* addSweepCommand(CLI::App& app, SweepCli& options) {
   addAveragingOptions(sub, *o, true);
   sub->get_option("MODEL")->description(
       "model: URDF + flapbody extension, or a morphology .json (generator inputs sweepable)");
-  sub->add_option("--param", o->param, "parameter to sweep (docs/SWEEP.md; e.g. alpha_m [deg])")
+  sub->add_option("--param", o->param,
+                  "parameter to sweep (docs/SWEEP.md): a name (alpha_m [deg], frequency, ...), U "
+                  "(the input per actuated joint, evaluated there), or an element's attribute "
+                  "(link:NAME:mass, joint:NAME:origin_x, wing:NAME:area, stroke:bias, ...)")
       ->required();
+  sub->footer("Element addresses of --param (any numeric attribute of a URDF model):\n" +
+              describeElementParameters());
   sub->add_option("--from", o->from, "first value (in the parameter's unit)")->required();
   sub->add_option("--to", o->to, "last value (in the parameter's unit)")->required();
   sub->add_option("--steps", o->steps, "number of points (equally spaced, both ends included)")

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/sweep_element_parameters.h"
 #include "plugin/model_error.h"
 #include "plugin/urdf_writer.h"
 
@@ -93,9 +94,31 @@ std::string listParameters(SweepModelKind kind) {
   std::string s;
   for (const auto& p : kParameters) {
     if (kind == SweepModelKind::Urdf ? !p.urdf : !p.morphology) continue;
-    s += (s.empty() ? "" : ", ") + std::string(p.name) + " [" + p.unit + "]";
+    s += (s.empty() ? "" : ", ") + p.name + " [" + p.unit + "]";
   }
+  s += ", U [N m or N per actuated joint]";
+  if (kind == SweepModelKind::Urdf)
+    s += "; and any numeric attribute by element: link:NAME:ATTRIBUTE, joint:NAME:ATTRIBUTE, "
+         "wing:NAME:ATTRIBUTE, stroke:ATTRIBUTE, environment:ATTRIBUTE (flapbody sweep --help)";
   return s;
+}
+
+/// The input amplitude per actuated joint: a torque on a hinge, a force on a slider.
+SweepParameter makeAmplitudeParameter(const ModelDescription& d, const std::string& path) {
+  if (!d.stroke || d.stroke->actuated.empty())
+    throw std::invalid_argument("--param U: " + path +
+                                " has no <flapbody:stroke> with actuated joints");
+  const JointDescription* j = d.findJoint(d.stroke->actuated.front());
+  const bool force = j && j->type == JointType::Prismatic;
+  return {"U",
+          force ? "N" : "N m",
+          "input amplitude U per actuated joint (evaluated there, not trimmed)",
+          true,
+          true,
+          0,
+          kInf,
+          true,
+          false};
 }
 
 const char* kindName(SweepModelKind kind) {
@@ -242,7 +265,16 @@ SweepModel readSweepModel(const std::string& path) {
 
 const std::vector<SweepParameter>& getSweepParameters() { return kParameters; }
 
-const SweepParameter& findSweepParameter(const SweepModel& model, const std::string& name) {
+SweepParameter findSweepParameter(const SweepModel& model, const std::string& name) {
+  if (name == "U") return makeAmplitudeParameter(model.description, model.path);
+  if (model.kind == SweepModelKind::Urdf) {
+    if (auto p = findElementParameter(model.description, name)) return *p;
+  } else if (name.find(':') != std::string::npos) {
+    throw std::invalid_argument("--param " + name +
+                                ": element addresses name the elements of a URDF, not of " +
+                                kindName(model.kind) + " (" + model.path +
+                                "; valid here: " + listParameters(model.kind) + ")");
+  }
   for (const auto& p : kParameters) {
     if (name != p.name) continue;
     if (model.kind == SweepModelKind::Urdf ? !p.urdf : !p.morphology)
@@ -279,7 +311,13 @@ SweepPoint makeSweepPoint(const SweepModel& model, const SweepParameter& p, doub
   pt.settings = base_settings;
   const std::string name = p.name;
   if (name == "n") pt.settings.smoothing = value;
-  if (model.kind == SweepModelKind::Urdf) {
+  if (name == "U") {
+    pt.settings.U = value;
+    pt.description = model.description;
+  } else if (!p.element_kind.empty()) {
+    pt.description = model.description;
+    applyElementParameter(pt.description, p, value);
+  } else if (model.kind == SweepModelKind::Urdf) {
     pt.description = model.description;
     applyToDescription(pt.description, name, value);
   } else {

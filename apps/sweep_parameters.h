@@ -3,7 +3,8 @@
 // units, what each one changes, and on which kind of model file it exists.
 //
 //   SweepModel m = readSweepModel("urdf/hawkmoth.urdf");         // or a morphology .json
-//   const SweepParameter& p = findSweepParameter(m, "alpha_m");  // unknown: lists valid names
+//   SweepParameter p = findSweepParameter(m, "alpha_m");  // unknown: lists valid names
+//   findSweepParameter(m, "link:thorax:mass");             // any numeric attribute, by element
 //   SweepPoint pt = makeSweepPoint(m, p, 45.0, settings);        // alpha_m = 45 deg
 //   FlapModel model = FlapModel::build(pt.description);          // one model per point
 //
@@ -42,22 +43,28 @@ struct SweepPoint {
 };
 
 struct SweepParameter {
-  const char* name;             ///< as on the command line (--param NAME)
-  const char* unit;             ///< of --from/--to and of "value" in the journal ("-" if none)
-  const char* meaning;          ///< one line for the error message and docs/SWEEP.md
+  std::string name;             ///< as on the command line (--param NAME)
+  std::string unit;             ///< of --from/--to and of "value" in the journal ("-" if none)
+  std::string meaning;          ///< one line for the error message and docs/SWEEP.md
   bool urdf, morphology;        ///< which model kinds have it
   double lower, upper;          ///< values outside [lower, upper] are meaningless: rejected before
                                 ///< the sweep starts (values inside may still fail per point)
   bool lower_open, upper_open;  ///< the bound itself is excluded
+  /// An element address (sweep_element_parameters.h): "link", "joint", "wing", "stroke" or
+  /// "environment", the element's name (empty for the single ones) and the attribute; empty
+  /// for the named parameters of the registry.
+  std::string element_kind = {}, element_name = {}, attribute = {};
 };
 
 /// Every parameter, in the order docs/SWEEP.md lists them.
 const std::vector<SweepParameter>& getSweepParameters();
 
-/// The parameter `name` for this model kind. Throws std::invalid_argument "--param NAME:
+/// The parameter `name` for this model kind: a registry name, `U` (the input amplitude per
+/// actuated joint, in N m or N by the joint type) or an element address of a URDF
+/// (`link:NAME:mass`, sweep_element_parameters.h). Throws std::invalid_argument "--param NAME:
 /// unknown ... (valid for a URDF|morphology: alpha_m [deg], ...)" listing the valid names and
 /// units, or naming why the model lacks it (no link "body", no <flapbody:stroke>, ...).
-const SweepParameter& findSweepParameter(const SweepModel& model, const std::string& name);
+SweepParameter findSweepParameter(const SweepModel& model, const std::string& name);
 
 /// Throws std::invalid_argument naming the option (`what`, e.g. "--from") and the bound if
 /// `value` is outside the parameter's domain.

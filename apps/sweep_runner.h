@@ -1,7 +1,7 @@
 #pragma once
 // Evaluating the points of a sweep, in parallel (docs/SWEEP.md "Parallelism"):
 //
-//   SweepPlan plan{model, &parameter, from, to, steps, settings, floquet};
+//   SweepPlan plan{model, parameter, from, to, steps, settings, floquet};
 //   std::string line = evaluateSweepPoint(plan, 17);       // one journal line, no '\n'
 //   runSweepPoints(plan, pending, jobs, [](int i, const std::string& line) { ... });
 //
@@ -16,6 +16,7 @@
 // index); `on_line` is called on the calling thread only, in completion order, so the journal
 // has one writer.
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,7 +27,7 @@ namespace flapbody::app {
 
 struct SweepPlan {
   SweepModel model;
-  const SweepParameter* parameter = nullptr;
+  std::shared_ptr<const SweepParameter> parameter;
   double from = 0, to = 0;
   int steps = 0;
   averaging::AveragingSettings settings;  ///< base settings (n overridden when swept)

@@ -14,7 +14,7 @@ namespace flapbody::python {
 
 namespace {
 
-// Owns the plan: SweepPlan::parameter points into the static registry, the rest is values.
+// Owns the plan (its parameter is shared, the rest is values).
 struct PythonSweepPlan {
   app::SweepPlan plan;
 };
