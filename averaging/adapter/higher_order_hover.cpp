@@ -1,9 +1,11 @@
 #include "averaging/adapter/higher_order_hover.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "averaging/adapter/mirror_coordinates.h"
 #include "plugin/model_error.h"
@@ -71,6 +73,55 @@ Eigen::VectorXd calcSymmetricState(const FlapModel& model, const SwitchedMechani
                            std::to_string(kMaxIterations) + " iterations");
 }
 
+/// The balance row's root near the first-order trim U_1 when the secant iteration missed it:
+/// the row sampled over [U_1 / 2, 2 U_1]; a sign change between two samples is closed by the
+/// Illinois variant of regula falsi (never leaves its bracket). Without a sign change there is
+/// no root there, and `note` says so with the row's range.
+struct BalanceSearch {
+  bool found = false;
+  double U = 0;
+  int evaluations = 0;
+  std::string note;
+};
+
+template <class Row>
+BalanceSearch searchBalanceRow(const Row& row, double U1, double tolerance, int k) {
+  BalanceSearch out;
+  const std::vector<double> f = {0.5, 0.75, 1.0, 1.5, 2.0};
+  std::vector<double> r;
+  for (double x : f) r.push_back(row(U1 * x));
+  out.evaluations = static_cast<int>(f.size());
+  const double lo = *std::min_element(r.begin(), r.end());
+  const double hi = *std::max_element(r.begin(), r.end());
+  for (size_t i = 0; i + 1 < f.size(); ++i) {
+    if (!(r[i] * r[i + 1] <= 0)) continue;
+    double a = U1 * f[i], b = U1 * f[i + 1], ra = r[i], rb = r[i + 1];
+    for (int it = 0; it < 60; ++it) {
+      const double c = (a * rb - b * ra) / (rb - ra);
+      const double rc = row(c);
+      ++out.evaluations;
+      if (std::abs(rc) <= tolerance) {
+        out.found = true;
+        out.U = c;
+        return out;
+      }
+      if (rc * rb < 0) {
+        a = b, ra = rb;  // the root lies between b and c
+      } else {
+        ra *= 0.5;  // a is kept again: halving its value stops one-sided convergence
+      }
+      b = c, rb = rc;
+    }
+    out.note = "the row changes sign between U = " + formatNumber(U1 * f[i]) + " and " +
+               formatNumber(U1 * f[i + 1]) + " but regula falsi did not reach the tolerance";
+    return out;
+  }
+  out.note = "the row stays between " + formatNumber(lo) + " and " + formatNumber(hi) +
+             " for U in [U_1/2, 2 U_1] (U_1 = " + formatNumber(U1) +
+             ", the first-order trim): at order " + std::to_string(k) +
+             " no U near the first-order trim balances it for this model";
+  return out;
+}
 }  // namespace
 
 std::vector<std::string> findSymmetricOperatingPoint(
@@ -139,7 +190,10 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   if (symmetric)
     for (size_t k = 0; k < sys.switch_u.size(); ++k)
       out.trim.epsilon[k] = -x_point[sys.switch_u[k]];
-  out.trimmed = !settings.averaging.U;
+  // Without lift (U_eq19 = 0) the first-order U is the model's amplitude, not a balance of the
+  // weight: the higher orders are evaluated there, and their residual says whether the
+  // first-order equilibrium still is one.
+  out.trimmed = !settings.averaging.U && first.U_eq19 > 0;
   if (out.trimmed && (order >= 2 || symmetric)) {
     // The paper's second-order balance: the state kept at the (first-order) averaged equilibrium
     // and U solved from the balance row (the velocity row in which U acts most: lift against
@@ -159,6 +213,7 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
       if (std::abs(z[i]) / rs[i] > std::abs(z[row]) / rs[row]) row = i;
     out.balance_row = sys.names[row];
     constexpr int kMaxNewton = 30;
+    constexpr double kBalanceRange = 4;  // the secant's U stays within U_1 / 4 .. 4 U_1
     const double tolerance = 1e-12 * rs[row];
     // U from the balance row of Lambda_1 + .. + Lambda_k: secant iteration from U_1 and
     // U_1 (1 + 1e-3) (one evaluation per step; the row is a low-degree polynomial in U).
@@ -171,18 +226,25 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
       for (; iterations < kMaxNewton && !converged; ++iterations) {
         if (!(std::abs(r1 - r0) > 0)) break;
         const double U2 = U1 - r1 * (U1 - U0) / (r1 - r0);
+        // Far from the first-order trim the series is no longer about this hover: stop and say
+        // why (searchBalanceRow), rather than follow the secant to U ~ 0 or beyond.
+        if (!(U2 > first.U / kBalanceRange && U2 < first.U * kBalanceRange)) break;
         U0 = U1;
         r0 = r1;
         U1 = U2;
         r1 = row_value(U1, k)[row];
         converged = std::abs(r1) <= tolerance;
       }
-      if (!converged || !(U1 > 0))
-        throw std::runtime_error("order-" + std::to_string(k) +
-                                 " balance: U did not converge from the " + out.balance_row +
-                                 " row (last U = " + formatNumber(U1) + ", residual " +
-                                 formatNumber(r1) + ")");
-      return U1;
+      if (converged && U1 > 0) return U1;
+      const BalanceSearch search =
+          searchBalanceRow([&](double U) { return row_value(U, k)[row]; }, first.U, tolerance, k);
+      iterations += search.evaluations;
+      if (search.found) return search.U;
+      throw std::runtime_error("order-" + std::to_string(k) +
+                               " balance: U did not converge from the " + out.balance_row +
+                               " row (last U = " + formatNumber(U1) + ", residual " +
+                               formatNumber(r1) + "); " + search.note +
+                               "; the orders below it and `flapbody floquet` still apply");
     };
     int iterations = 0;
     const double U = balance(order, iterations);
