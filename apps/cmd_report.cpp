@@ -150,10 +150,13 @@ void run(ReportCli& c) {
   }
   std::cout << "wrote " << c.out << "/report.html, report.md, report.json (" << figs.drawn.size()
             << " figures as PNG and SVG)\n";
+  const nlohmann::json& m = data.json["model"];
+  const std::string per = m["wings"].empty() ? " per actuated joint, " : " per wing, ";
   for (const auto& r : data.json["comparison"]["rows"])
     std::cout << "  " << r["label"].get<std::string>()
-              << ": U = " << report::formatNumber(r["U"].get<double>(), 5) << " N m per wing, "
-              << r["verdict"].get<std::string>() << "\n";
+              << ": U = " << report::formatNumber(r["U"].get<double>(), 5) << " "
+              << m.value("input_unit", std::string("N m")) << per << r["verdict"].get<std::string>()
+              << "\n";
   for (const auto& n : data.json["not_available"])
     std::cout << "  not in this report: " << n["section"].get<std::string>() << " ("
               << n["reason"].get<std::string>() << ")\n";

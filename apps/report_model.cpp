@@ -44,6 +44,11 @@ nlohmann::json calcModelSummary(const FlapModel& model, const std::string& path)
                           {"span_quadrature_nodes", wi.description->quadrature_nodes}});
   }
   if (h.available) writeHoverFiguresJson(j, h, d.stroke->frequency);
+  if (d.stroke) j["frequency"] = d.stroke->frequency;
+  // The input's unit by the joint it drives: a torque on a hinge, a force on a slider.
+  const JointDescription* first =
+      d.stroke && !d.stroke->actuated.empty() ? d.findJoint(d.stroke->actuated.front()) : nullptr;
+  j["input_unit"] = first && first->type == JointType::Prismatic ? "N" : "N m";
   return j;
 }
 

@@ -31,6 +31,30 @@ std::string num(const json& v, int digits = 6) {
   return v.dump();
 }
 
+/// A relative difference (a fraction) in percent; "-" where there is nothing to compare with.
+std::string percent(const json& v) {
+  return v.is_number() ? formatNumber(v.get<double>() * 100, 4) : "-";
+}
+
+/// What the report calls one period and the input: wingbeats and "per wing" only with wings.
+struct Wording {
+  bool wings = true;
+  std::string unit = "N m";  ///< of the input U: N m (a hinge) or N (a slider)
+  std::string per = "wing";  ///< U is per ...
+  std::string period = "wingbeat";
+};
+
+Wording wordingOf(const json& model) {
+  Wording w;
+  w.wings = model.contains("wings") && !model["wings"].empty();
+  w.unit = model.value("input_unit", std::string("N m"));
+  if (!w.wings) {
+    w.per = "actuated joint";
+    w.period = "forcing period";
+  }
+  return w;
+}
+
 std::string cplx(const json& v, int digits = 5) {
   return formatComplex(v[0].get<double>(), v[1].get<double>(), digits);
 }
@@ -76,41 +100,59 @@ class Writer {
   const std::string& warning_;
 };
 
-void modelSection(Document& d, const json& m) {
+void modelSection(Document& d, const json& m, const Wording& w) {
   d.heading(2, "Model");
-  std::vector<std::vector<std::string>> rows = {
-      {"name", m["name"].get<std::string>()},
-      {"file", m["model"].get<std::string>()},
-      {"vehicle mass m_v [kg]", num(m["m_v"])},
-      {"wingbeat frequency f [Hz]", num(m["frequency"])},
-      {"mean angle of attack alpha_m [deg]", num(m["alpha_m_deg"])},
-      {"lift slope C_La [1/rad]", num(m["C_La"])},
-      {"I_11, I_21, I_31 (both wings) [m^3, m^4, m^5]",
-       num(m["I_11"]) + ", " + num(m["I_21"]) + ", " + num(m["I_31"])},
-      {"flapping inertia I_F [kg m^2] (model; lumped plate)",
-       num(m["I_F"]) + "; " + num(m["I_F_lumped"])},
-      {"k_L [1/rad^2]", num(m["k_L"])},
-      {"eq. 19 flap amplitude [deg]", num(m["flap_amplitude_deg"])}};
+  std::vector<std::vector<std::string>> rows = {{"name", m["name"].get<std::string>()},
+                                                {"file", m["model"].get<std::string>()}};
+  if (!w.wings) {
+    std::string actuated;
+    for (const auto& a : m["actuated"])
+      actuated += (actuated.empty() ? "" : " ") + a.get<std::string>();
+    double mass = 0;
+    for (const auto& l : m["links"]) mass += l["mass"].get<double>();
+    rows.push_back({"total mass of the links [kg]", formatNumber(mass)});
+    rows.push_back({"forcing frequency f [Hz]", num(m.value("frequency", json()))});
+    rows.push_back({"actuated joints (input in " + w.unit + ")", actuated});
+  } else {
+    rows.insert(rows.end(), {{"vehicle mass m_v [kg]", num(m["m_v"])},
+                             {"wingbeat frequency f [Hz]", num(m["frequency"])},
+                             {"mean angle of attack alpha_m [deg]", num(m["alpha_m_deg"])},
+                             {"lift slope C_La [1/rad]", num(m["C_La"])},
+                             {"I_11, I_21, I_31 (all wings) [m^3, m^4, m^5]",
+                              num(m["I_11"]) + ", " + num(m["I_21"]) + ", " + num(m["I_31"])},
+                             {"flapping inertia I_F [kg m^2] (model; lumped plate)",
+                              num(m["I_F"]) + "; " + num(m["I_F_lumped"])},
+                             {"k_L [1/rad^2]", num(m["k_L"])},
+                             {"eq. 19 flap amplitude [deg]", num(m["flap_amplitude_deg"])}});
+  }
   std::string state;
   for (const auto& s : m["state"]) state += (state.empty() ? "" : " ") + s.get<std::string>();
   rows.push_back({"state x = [q; u]", state});
-  for (const auto& w : m["wings"])
-    rows.push_back({"wing " + w["name"].get<std::string>(),
-                    "R = " + num(w["length"]) + " m, S = " + num(w["area"]) + " m^2, r2_hat = " +
-                        num(w["r2_hat"]) + ", AR = " + num(w["aspect_ratio"], 4) + ", mass " +
-                        num(w["mass"]) + " kg"});
+  for (const auto& wj : m["wings"])
+    rows.push_back({"wing " + wj["name"].get<std::string>(),
+                    "R = " + num(wj["length"]) + " m, S = " + num(wj["area"]) + " m^2, r2_hat = " +
+                        num(wj["r2_hat"]) + ", AR = " + num(wj["aspect_ratio"], 4) + ", mass " +
+                        num(wj["mass"]) + " kg"});
   d.table({"quantity", "value"}, rows);
 }
 
-void trimSection(Document& d, const json& t, const json& evaluated) {
+void trimSection(Document& d, const json& t, const json& evaluated, const Wording& wd) {
   d.heading(2, "Trim");
-  d.paragraph(
-      "U is the input amplitude per wing (the paper's U is the total over both wings). The "
-      "first-order trims solve Lambda_1(x*; U) = 0 for U and the free velocities with the "
-      "positions given; eq. 19 is the paper's closed form U = sqrt(2 g I_F^2 omega^2 / k_L).");
+  if (wd.wings)
+    d.paragraph(
+        "U is the input amplitude per actuated joint (per wing; the paper's U is the total over "
+        "the wings). The first-order trims solve Lambda_1(x*; U) = 0 for U and the free "
+        "velocities with the positions given; eq. 19 is the paper's closed form "
+        "U = sqrt(2 g I_F^2 omega^2 / k_L).");
+  else
+    d.paragraph("U is the input amplitude per actuated joint [" + wd.unit +
+                "]. Without lift U is not trimmed against the weight: it is the model's "
+                "amplitude, and the first-order trim solves Lambda_1(x*; U) = 0 for the free "
+                "velocities with the positions given.");
   std::vector<std::vector<std::string>> rows;
-  rows.push_back(
-      {"eq. 19", num(t["eq19"]["U_trim"]), num(t["eq19"]["U_trim_total"]), "0", "-", "-", "-"});
+  if (t.contains("eq19"))
+    rows.push_back(
+        {"eq. 19", num(t["eq19"]["U_trim"]), num(t["eq19"]["U_trim_total"]), "0", "-", "-", "-"});
   for (const auto& [name, v] : t["first_order"].items()) {
     std::string eps;
     for (const auto& e : v["epsilon"]) eps += (eps.empty() ? "" : ", ") + num(e, 4);
@@ -119,7 +161,7 @@ void trimSection(Document& d, const json& t, const json& evaluated) {
     for (size_t i = 0; i < st.size(); ++i)
       if (st[i] == "heave_dot") w = num(v["operating_point"][i], 4);
     rows.push_back({"first order, " + name, num(v["U_trim"]), num(v["U_trim_total"]),
-                    num(v["U_trim_relative_to_eq19"].get<double>() * 100, 4),
+                    percent(v["U_trim_relative_to_eq19"]),
                     num(v["residual_norm_scaled"], 3) + " (" +
                         std::to_string(v["iterations"].get<int>()) + " it.)",
                     w, eps});
@@ -127,11 +169,12 @@ void trimSection(Document& d, const json& t, const json& evaluated) {
   if (evaluated.contains("first_order"))
     for (const auto& [name, v] : evaluated["first_order"].items()) {
       const json& e = v["evaluated_at"];
-      rows.push_back({"first order, " + name + " (not trimmed: evaluated at the exact trim U)",
-                      num(e["U"]), num(e["U_total"]), num(e["U_relative_to_eq19"].get<double>() * 100, 4),
-                      num(e["residual_norm_scaled"], 3) +
-                          (e["equilibrium"].get<bool>() ? " (an equilibrium)" : " (not an equilibrium)"),
-                      "-", "-"});
+      rows.push_back(
+          {"first order, " + name + " (not trimmed: evaluated at the exact trim U)", num(e["U"]),
+           num(e["U_total"]), percent(e["U_relative_to_eq19"]),
+           num(e["residual_norm_scaled"], 3) +
+               (e["equilibrium"].get<bool>() ? " (an equilibrium)" : " (not an equilibrium)"),
+           "-", "-"});
     }
   for (const auto& [key, label] : kHigherOrderSections) {
     if (!t.contains(key)) continue;
@@ -139,18 +182,18 @@ void trimSection(Document& d, const json& t, const json& evaluated) {
     std::string eps;
     for (const auto& e : v["epsilon"]) eps += (eps.empty() ? "" : ", ") + num(e, 4);
     rows.push_back({label + " (U from the " + v["balance_row"].get<std::string>() + " row)",
-                    num(v["U_trim"]), num(v["U_trim_total"]),
-                    num(v["U_trim_relative_to_eq19"].get<double>() * 100, 4), "-", "-", eps});
+                    num(v["U_trim"]), num(v["U_trim_total"]), percent(v["U_trim_relative_to_eq19"]),
+                    "-", "-", eps});
   }
   if (t.contains("periodic_orbit")) {
     const json& v = t["periodic_orbit"];
-    rows.push_back({"periodic orbit (zero net heave drift)", num(v["U_trim"]),
-                    num(v["U_trim"].get<double>() * 2),
-                    num(v["U_trim_relative_to_eq19"].get<double>() * 100, 4),
+    rows.push_back({std::string("periodic orbit") +
+                        (v.value("trimmed", false) ? " (zero net heave drift)" : ""),
+                    num(v["U_trim"]), "-", percent(v["U_trim_relative_to_eq19"]),
                     num(v["scaled_residual"], 3) + " (periodicity)", "-", "-"});
   }
-  d.table({"method", "U per wing [N m]", "U total [N m]", "vs eq. 19 [%]",
-           "residual |Lambda|/scale", "mean heave rate [m/s]", "epsilon [rad]"},
+  d.table({"method", "U per " + wd.per + " [" + wd.unit + "]", "U total [" + wd.unit + "]",
+           "vs eq. 19 [%]", "residual |Lambda|/scale", "mean heave rate [m/s]", "epsilon [rad]"},
           rows);
 }
 
@@ -164,14 +207,21 @@ void symmetricTable(Document& d, const json& v) {
   d.table(header, matrixRows(v["A_symmetric"], names));
 }
 
-void stabilitySection(Document& d, const json& s) {
+void stabilitySection(Document& d, const json& s, const Wording& w) {
   d.heading(2, "Averaged Jacobians and eigenvalues");
-  d.paragraph(
-      "A = D Lambda_1 at the trim in the paper's symmetric coordinates (z, phi, theta, w, "
-      "phi-dot, theta-dot; z and w up, theta nose up; phi the mean flap angle of the two "
-      "wings). Row i, column k is dx_i-dot/dx_k; the paper's A_63 is row theta-dot, column "
-      "theta. The full 8 x 8 Jacobians in the model's coordinates, their entrywise errors, the "
-      "eigenvectors and the per-term split are in report.json (stability.first_order.*).");
+  if (w.wings)
+    d.paragraph(
+        "A = D Lambda_1 at the trim, where the mirror is verified in the symmetric coordinates "
+        "(z, phi, theta, w, phi-dot, theta-dot; z and w up, theta nose up; phi the mean flap "
+        "angle of a wing pair). Row i, column k is dx_i-dot/dx_k; the paper's A_63 is row "
+        "theta-dot, column theta. The full Jacobians in the model's coordinates, their "
+        "entrywise errors, the eigenvectors and the per-term split are in report.json "
+        "(stability.first_order.*).");
+  else
+    d.paragraph(
+        "A = D Lambda_1 at the averaged equilibrium, in the model's coordinates (report.json "
+        "has A, its entrywise errors, the eigenvectors and the per-term split under "
+        "stability.first_order.*).");
   for (const auto& [name, v] : s["first_order"].items()) {
     d.heading(3, "First order, " + name);
     symmetricTable(d, v);
@@ -190,7 +240,7 @@ void stabilitySection(Document& d, const json& s) {
   }
 }
 
-void higherOrderSection(Document& d, const json& s) {
+void higherOrderSection(Document& d, const json& s, const Wording& w) {
   for (const auto& [key, label] : kHigherOrderSections) {
     if (!s.contains(key)) continue;
     const json& v = s[key];
@@ -199,10 +249,15 @@ void higherOrderSection(Document& d, const json& s) {
         v.contains("U_first_order_balance")
             ? "; order-1 balance of the same branch fields: " + num(v["U_first_order_balance"])
             : "";
-    d.paragraph("U = " + num(v["U_trim"]) + " N m per wing from the " +
-                v["balance_row"].get<std::string>() +
-                " row (first order: " + num(v["U_trim_first_order"]) + balance +
-                "). Magnus condition int ||A(t)|| dt = " + num(v["magnus_condition"], 4) +
+    const std::string source =
+        v.contains("U_trim")
+            ? "U = " + num(v["U_trim"]) + " " + w.unit + " per " + w.per + " from the " +
+                  v.value("balance_row", std::string("balance")) +
+                  " row (first order: " + num(v["U_trim_first_order"]) + balance + ")"
+            : "At the first-order equilibrium and its U = " +
+                  num(v.value("evaluated_at", json::object()).value("U", json())) + " " + w.unit +
+                  " per " + w.per + " (not re-balanced: no lift)";
+    d.paragraph(source + ". Magnus condition int ||A(t)|| dt = " + num(v["magnus_condition"], 4) +
                 (v["magnus_condition"].get<double>() < M_PI ? " < pi (the series converges)."
                                                             : " >= pi: the averaging series is "
                                                               "not known to converge here."));
@@ -213,17 +268,19 @@ void higherOrderSection(Document& d, const json& s) {
                       b.contains("eigenvalues_symmetric") ? eigenList(b["eigenvalues_symmetric"])
                                                           : eigenList(b["eigenvalues"]),
                       b["verdict"].get<std::string>()});
-    d.table({"A of", "eigenvalues (symmetric) [1/s]", "verdict"}, rows);
+    d.table({"A of", w.wings ? "eigenvalues (symmetric where verified) [1/s]" : "eigenvalues [1/s]",
+             "verdict"},
+            rows);
   }
 }
 
-void floquetSection(Document& d, const json& f) {
+void floquetSection(Document& d, const json& f, const Wording& w) {
   d.heading(2, "Periodic orbit and Floquet analysis");
   d.paragraph(
       "The hover periodic orbit of the time-periodic system (stroke reversals "
       "included): U = " +
-      num(f["U"]) + " N m per wing, periodicity residual " + num(f["scaled_residual"], 3) +
-      " (scaled), T = " + num(f["period"]) +
+      num(f["U"]) + " " + w.unit + " per " + w.per + ", periodicity residual " +
+      num(f["scaled_residual"], 3) + " (scaled), T = " + num(f["period"]) +
       " s. Monodromy by differences of fixed-step RK4 periods (" +
       std::to_string(f["steps_per_period"].get<int>()) +
       " steps per period; integration error of Phi from the step study " +
@@ -259,13 +316,14 @@ void floquetSection(Document& d, const json& f) {
   }
 }
 
-void comparisonSection(Document& d, const json& c) {
+void comparisonSection(Document& d, const json& c, const Wording& w) {
   d.heading(2, "Comparison of the methods");
-  d.paragraph(
-      "Pitch stiffness A_63 and damping A_66 (paper's symmetric coordinates, with error "
-      "estimates), the symmetric eigenvalues, and the multipliers mu = exp(lambda T) "
-      "they imply over one wingbeat (T = " +
-      num(c["period"]) + " s), the quantity a Floquet analysis would compare with.");
+  d.paragraph(std::string(w.wings ? "Pitch stiffness A_63 and damping A_66 (paper's symmetric "
+                                    "coordinates, with error estimates), the symmetric "
+                                    "eigenvalues, and the"
+                                  : "The eigenvalues and the") +
+              " multipliers mu = exp(lambda T) they imply over one " + w.period + " (T = " +
+              num(c["period"]) + " s), the quantity a Floquet analysis would compare with.");
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : c["rows"]) {
     const bool sym = r.contains("multipliers_symmetric");
@@ -274,8 +332,7 @@ void comparisonSection(Document& d, const json& c) {
       mus += (mus.empty() ? "" : "; ") + cplx(m, 4);
     rows.push_back({r["label"].get<std::string>() +
                         (r.value("trimmed", true) ? "" : " (evaluated at this U, not trimmed)"),
-                    num(r["U"]),
-                    r.contains("A63") ? pm(r["A63"], r["A63_error"]) : "-",
+                    num(r["U"]), r.contains("A63") ? pm(r["A63"], r["A63_error"]) : "-",
                     r.contains("A66") ? pm(r["A66"], r["A66_error"]) : "-",
                     eigenList(sym ? r["eigenvalues_symmetric"] : r["eigenvalues"]), mus,
                     r["verdict"].get<std::string>()});
@@ -283,8 +340,8 @@ void comparisonSection(Document& d, const json& c) {
   d.paragraph(
       "Floquet rows: A_63, A_66 of A_floquet = (1/T) log Phi; exponents and "
       "multipliers of the full state (the averaged rows: the symmetric subsystem).");
-  d.table({"method", "U [N m]", "A_63 [1/s^2]", "A_66 [1/s]", "eigenvalues / exponents [1/s]",
-           "multipliers", "verdict"},
+  d.table({"method", "U [" + w.unit + "]", "A_63 [1/s^2]", "A_66 [1/s]",
+           "eigenvalues / exponents [1/s]", "multipliers", "verdict"},
           rows);
 }
 
@@ -362,30 +419,45 @@ void sweepSection(Document& d, const json& s, Writer& w) {
   }
 }
 
-void simulationSection(Document& d, const json& sim, const json& validity, Writer& w) {
-  d.heading(2, "Simulated hover");
+void simulationSection(Document& d, const json& sim, const json& validity, Writer& w,
+                       const Wording& wd) {
+  d.heading(2, wd.wings ? "Simulated hover" : "Simulation");
   const json& h = sim["hover"];
-  d.paragraph("The free model at the first-order exact trim torque U = " + num(h["U"]) +
-              " N m per wing, started on the symmetric periodic flap, " + num(h["cycles"]) +
-              " wingbeats (accuracy " + num(h["accuracy"]) + ").");
+  d.paragraph("The free model at the first-order exact trim input U = " + num(h["U"]) + " " +
+              wd.unit + " per " + wd.per +
+              (wd.wings ? ", started on the symmetric periodic flap, " : ", ") + num(h["cycles"]) +
+              " " + wd.period + "s (accuracy " + num(h["accuracy"]) + ").");
   w.figure("hover_time_history",
-           "Time history of the simulated hover: flap angle phi and wing pitch eta of the "
-           "first wing, body pitch theta, heave z and the vertical aerodynamic force.");
+           wd.wings ? "Time history of the simulated hover: flap angle phi and wing pitch eta of "
+                      "the first wing, body pitch theta, heave z and the vertical aerodynamic "
+                      "force."
+                    : "Time history of the simulation: the coordinates found by role.");
   std::vector<std::vector<std::string>> rows;
-  for (const auto& c : h["per_cycle"])
-    rows.push_back({std::to_string(c["cycle"].get<int>() + 1), num(c["lift_to_weight"], 5),
-                    num(c["flap_amplitude_deg"], 5), num(c["flap_mean_deg"], 4),
-                    num(c["climb"].get<double>() * 1e3, 4)});
-  d.table({"cycle", "lift / weight", "flap amplitude [deg]", "flap mean [deg]", "climb [mm]"},
-          rows);
+  for (const auto& c : h["per_cycle"]) {
+    const std::string cycle = std::to_string(c["cycle"].get<int>() + 1);
+    const std::string climb = num(c["climb"].get<double>() * 1e3, 4);
+    if (wd.wings)
+      rows.push_back({cycle, num(c["lift_to_weight"], 5),
+                      num(c.value("flap_amplitude_deg", json()), 5),
+                      num(c.value("flap_mean_deg", json()), 4), climb});
+    else
+      rows.push_back({cycle, climb});
+  }
+  if (wd.wings)
+    d.table({"cycle", "lift / weight", "flap amplitude [deg]", "flap mean [deg]", "climb [mm]"},
+            rows);
+  else
+    d.table({"period", "rise of the vertical coordinate [mm]"}, rows);
   if (sim.contains("perturbed")) {
     const json& p = sim["perturbed"];
-    d.heading(3, "Perturbed hover: averaged against full, stroboscopically");
+    d.heading(3, std::string(wd.wings ? "Perturbed hover" : "Perturbed equilibrium") +
+                     ": averaged against full, stroboscopically");
     d.paragraph("Perturbation " + p["perturbation"].dump() +
                 " from the exact first-order trim; the averaged system is integrated with RK4 (" +
-                std::to_string(p["rk4_steps_per_period"].get<int>()) +
-                " steps per wingbeat), the full simulation starts on the symmetric flap; both "
-                "are compared at t = nT.");
+                std::to_string(p["rk4_steps_per_period"].get<int>()) + " steps per " + wd.period +
+                "), the full simulation starts " +
+                (wd.wings ? "on the symmetric flap" : "from the same state") +
+                "; both are compared at t = nT.");
     w.figure("perturbed_hover",
              "Perturbed hover: the full trajectory (line), its values at t = nT (dots) and "
              "the averaged trajectory at t = nT (squares).");
@@ -404,15 +476,18 @@ void simulationSection(Document& d, const json& sim, const json& validity, Write
   }
   d.heading(2, "Validity of the averaging");
   std::string eps;
-  for (const auto& e : validity["epsilon"]) eps += (eps.empty() ? "" : ", ") + num(e, 4);
-  d.paragraph("epsilon = " + eps + " rad. " + validity["epsilon_note"].get<std::string>() + ".");
+  for (const auto& e : validity.value("epsilon", json::array()))
+    eps += (eps.empty() ? "" : ", ") + num(e, 4);
+  if (wd.wings)
+    d.paragraph("epsilon = " + eps + " rad. " + validity["epsilon_note"].get<std::string>() + ".");
   if (validity.contains("perturbed_hover_max_stroboscopic_difference")) {
     std::vector<std::vector<std::string>> r;
     for (const auto& [name, v] : validity["perturbed_hover_max_stroboscopic_difference"].items())
       r.push_back({name, num(v["value"], 4) + " " + v["unit"].get<std::string>()});
     d.paragraph(
-        "Largest stroboscopic difference between the averaged and the full perturbed "
-        "hover:");
+        std::string(
+            "Largest stroboscopic difference between the averaged and the full perturbed ") +
+        (wd.wings ? "hover:" : "motion:"));
     d.table({"coordinate", "max |full - averaged| at t = nT"}, r);
   }
 }
@@ -424,9 +499,15 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
   const json& m = report["model"];
   Document d("flapbody report: " + m["name"].get<std::string>());
   Writer w(d, drawn, figure_warning);
-  d.paragraph(
-      "Trim and stability of hover after Hassan & Taha, Multi-Body Formulation of "
-      "Flapping Wing Dynamics, Part II. Every number on this page is in report.json.");
+  if (wordingOf(m).wings)
+    d.paragraph(
+        "Trim and stability of hover after Hassan & Taha, Multi-Body Formulation of "
+        "Flapping Wing Dynamics, Part II. Every number on this page is in report.json.");
+  else
+    d.paragraph(
+        "Averaged equilibrium and stability of a periodically forced mechanism by "
+        "geometric-control averaging (Hassan & Taha, Part II), against its periodic orbit "
+        "and Floquet multipliers. Every number on this page is in report.json.");
   if (!figure_warning.empty()) d.paragraph("Warning: " + figure_warning);
   if (!report["not_available"].empty()) {
     std::vector<std::string> items;
@@ -435,13 +516,14 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
     d.paragraph("Not in this report:");
     d.list(items);
   }
+  const Wording wording = wordingOf(m);
   summarySection(d, report, drawn);
-  modelSection(d, m);
-  trimSection(d, report["trim"], report.value("evaluated_at", json::object()));
-  stabilitySection(d, report["stability"]);
-  higherOrderSection(d, report["stability"]);
-  if (report.contains("floquet")) floquetSection(d, report["floquet"]);
-  comparisonSection(d, report["comparison"]);
+  modelSection(d, m, wording);
+  trimSection(d, report["trim"], report.value("evaluated_at", json::object()), wording);
+  stabilitySection(d, report["stability"], wording);
+  higherOrderSection(d, report["stability"], wording);
+  if (report.contains("floquet")) floquetSection(d, report["floquet"], wording);
+  comparisonSection(d, report["comparison"], wording);
   if (!report.contains("viewer"))  // else it stands beside the 3-D view at the top
     w.figure("figure3_eigenvalues",
              "Figure 3: eigenvalues of the averaged systems on the s-plane (the smoothed series "
@@ -451,7 +533,7 @@ Document buildReportDocument(const json& report, const std::vector<std::string>&
            "unit circle.");
   if (report.contains("nondimensional")) nondimensionalSection(d, report["nondimensional"]);
   if (report.contains("alpha_m_sweep")) sweepSection(d, report["alpha_m_sweep"], w);
-  simulationSection(d, report["simulation"], report["validity"], w);
+  simulationSection(d, report["simulation"], report["validity"], w, wording);
 
   d.heading(2, "Settings");
   const json& s = report["settings"];

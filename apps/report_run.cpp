@@ -134,10 +134,13 @@ ReportData calcReport(const ReportOptions& o,
   const ModelDescription description = readModelFile(o.model);
   const FlapModel model = FlapModel::build(description);
   const HoverFigures h = calcHoverFigures(model);
-  if (!h.available || !(h.k_L > 0))
+  if (!description.stroke || model.getActuated().empty())
     throw std::invalid_argument(o.model +
-                                ": the report needs a model with wings, a stroke and lift "
-                                "(k_L > 0) to trim");
+                                ": the report analyses a periodically forced model: it needs a "
+                                "<flapbody:stroke> with actuated joints");
+  // Without lift the weight is not trimmed by U: U is the model's amplitude (or --U), and the
+  // sections that compare with the lift law (eq. 19) say why they are absent.
+  const bool lift = h.available && h.k_L > 0;
   j["model"] = calcModelSummary(model, o.model);
   const double T = 1.0 / description.stroke->frequency;
   fig["model_name"] = description.name;
@@ -149,11 +152,19 @@ ReportData calcReport(const ReportOptions& o,
   t0 = Clock::now();
   const OperatingPointAnalysis op = calcOperatingPointAnalysis(model, o.at);
   nlohmann::json trim, stab, cmp = nlohmann::json::array();
-  trim["eq19"] = {{"U_trim", h.U_trim_eq19},
-                  {"U_trim_total", h.U_trim_eq19_total},
-                  {"k_L", h.k_L},
-                  {"flap_rate_amplitude", h.flap_rate_amplitude},
-                  {"flap_amplitude_deg", h.flap_amplitude * 180 / M_PI}};
+  if (lift)
+    trim["eq19"] = {{"U_trim", h.U_trim_eq19},
+                    {"U_trim_total", h.U_trim_eq19_total},
+                    {"k_L", h.k_L},
+                    {"flap_rate_amplitude", h.flap_rate_amplitude},
+                    {"flap_amplitude_deg", h.flap_amplitude * 180 / M_PI}};
+  else
+    j["not_available"].push_back(
+        {{"section", "eq. 19 trim"},
+         {"reason", std::string(model.getNumWings() == 0 ? "the model has no lift"
+                                                         : "the wings have no lift (k_L = 0)") +
+                        ": the lift law does not apply; U is the model's amplitude (or --U) "
+                        "and only the mean velocities are solved"}});
   for (const auto& m : op.methods) {
     const nlohmann::json st = stabilityJson(m.result, o.model, 1);
     nlohmann::json t = trimJson(m.result.trim);
@@ -193,15 +204,19 @@ ReportData calcReport(const ReportOptions& o,
       try {
         double sec = 0;
         const nlohmann::json h = calcHigherOrderSection(model, o.model, order, method, o.at, &sec);
-        j["trim"][key] = {{"U_trim", h["U_trim"]},
-                          {"U_trim_total", h["U_trim_total"]},
-                          {"U_trim_first_order", h["U_trim_first_order"]},
-                          {"U_trim_relative_to_first_order", h["U_trim_relative_to_first_order"]},
-                          {"U_trim_relative_to_eq19", h["U_trim_relative_to_eq19"]},
-                          {"balance_row", h.value("balance_row", "")},
-                          {"residual", h["residual"]},
-                          {"epsilon", h["epsilon"]}};
-        if (h.contains("U_first_order_balance")) {
+        const bool trimmed = h.value("trimmed", true);
+        if (!trimmed)  // no lift: evaluated at the first-order point, the model's amplitude
+          j["evaluated_at"][key] = h["evaluated_at"];
+        else
+          j["trim"][key] = {{"U_trim", h["U_trim"]},
+                            {"U_trim_total", h["U_trim_total"]},
+                            {"U_trim_first_order", h["U_trim_first_order"]},
+                            {"U_trim_relative_to_first_order", h["U_trim_relative_to_first_order"]},
+                            {"U_trim_relative_to_eq19", h["U_trim_relative_to_eq19"]},
+                            {"balance_row", h.value("balance_row", "")},
+                            {"residual", h["residual"]},
+                            {"epsilon", h["epsilon"]}};
+        if (trimmed && h.contains("U_first_order_balance")) {
           j["trim"][key]["U_first_order_balance"] = h["U_first_order_balance"];
           j["trim"][key]["U_trim_relative_to_first_order_balance"] =
               h["U_trim_relative_to_first_order_balance"];
@@ -213,9 +228,10 @@ ReportData calcReport(const ReportOptions& o,
         r["method"] = key;
         r["label"] = std::string(order == 2 ? "second" : "third") + " order, " + method_label;
         r["order"] = order;
-        r["trimmed"] = true;
-        r["U"] = h["U_trim"];
-        r["U_relative_to_eq19"] = h["U_trim_relative_to_eq19"];
+        r["trimmed"] = trimmed;
+        r["U"] = trimmed ? h["U_trim"] : h["evaluated_at"]["U"];
+        r["U_relative_to_eq19"] =
+            trimmed ? h["U_trim_relative_to_eq19"] : h["evaluated_at"]["U_relative_to_eq19"];
         if (h.contains("A_symmetric")) {
           r["A63"] = h["A_symmetric"][5][2];
           r["A63_error"] = h["A_symmetric_error"][5][2];
@@ -246,7 +262,8 @@ ReportData calcReport(const ReportOptions& o,
     j["floquet"] = fj;
     j["trim"]["periodic_orbit"] = {
         {"U_trim", fj["U"]},
-        {"U_trim_relative_to_eq19", fj["U"].get<double>() / h.U_trim_eq19 - 1},
+        {"U_trim_relative_to_eq19",
+         lift ? nlohmann::json(fj["U"].get<double>() / h.U_trim_eq19 - 1) : nlohmann::json()},
         {"scaled_residual", fj["scaled_residual"]},
         {"trimmed", fj["trimmed"]},
         {"state", fj["state"]},
@@ -287,11 +304,13 @@ ReportData calcReport(const ReportOptions& o,
 
   // ---- validity ----
   nlohmann::json validity;
-  validity["epsilon"] = exact.result.trim.epsilon;
-  validity["epsilon_note"] =
-      "flap excursion epsilon = U |b_phi| / omega^2 per wing (rad): the averaged state follows "
-      "the full one stroboscopically only up to O(epsilon); it is not small for this model "
-      "when it is of order 1";
+  if (model.getNumWings() > 0) {
+    validity["epsilon"] = exact.result.trim.epsilon;
+    validity["epsilon_note"] =
+        "flap excursion epsilon = U |b_phi| / omega^2 per wing (rad): the averaged state "
+        "follows the full one stroboscopically only up to O(epsilon); it is not small for this "
+        "model when it is of order 1";
+  }
   validity["magnus_condition"] = magnus;
   validity["magnus_condition_note"] =
       "int_0^T ||S^-1 D_x F(x*, t) S||_2 dt (S the coordinate scales); the averaging series "

@@ -50,7 +50,11 @@ void verdictTable(Document& d, const json& report) {
                             : leadingEigenvalue(r),
                     r["verdict"].get<std::string>()});
   }
-  d.table({"method", "order", "trim U [N m per wing]",
+  const json& m = report["model"];
+  const bool wings = m.contains("wings") && !m["wings"].empty();
+  d.table({"method", "order",
+           "trim U [" + m.value("input_unit", std::string("N m")) +
+               (wings ? " per wing]" : " per actuated joint]"),
            "leading eigenvalue (averaged) or multiplier (Floquet), with its error", "verdict"},
           rows);
 }

@@ -135,6 +135,10 @@ def hover_figure(data, out_dir, drawn, skipped):
     rows = [("phi_deg", "phi [deg]"), ("eta_deg", "eta [deg]"), ("theta_deg", "theta [deg]"),
             ("z_mm", "z [mm]"), ("lift_N", "lift [N]")]
     rows = [r for r in rows if r[0] in h and len(h[r[0]]) == len(t_ms)]
+    # Without wings (no flap joint) there is no aerodynamic force to set against the weight.
+    wings = bool(h.get("flap_joint"))
+    if not wings:
+        rows = [r for r in rows if r[0] != "lift_N"]
     fig, axes = plt.subplots(len(rows), 1, sharex=True, figsize=(6.4, 1.6 * len(rows) + 0.6))
     for ax, (key, label) in zip(axes, rows):
         ax.plot(t_ms, h[key], color="tab:blue", linewidth=1.0)
@@ -150,7 +154,8 @@ def hover_figure(data, out_dir, drawn, skipped):
         for k in range(1, n + 1):
             ax.axvline(k * T_ms, color="0.8", linewidth=0.6)
     axes[-1].set_xlabel("time [ms]")
-    axes[0].set_title("Simulated hover (free model at the averaged trim torque)")
+    axes[0].set_title("Simulated hover (free model at the averaged trim torque)" if wings else
+                      "Simulation (free model at the averaged equilibrium's input)")
     save(fig, out_dir, "hover_time_history", drawn)
 
 
