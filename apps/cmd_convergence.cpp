@@ -3,9 +3,9 @@
 // docs/theory/AVERAGING.md §9.5. For each factor k the stroke frequency is multiplied by k, the
 // averaged trim and the periodic orbit are re-solved (U re-trimmed: the flap excursion falls like
 // 1/omega), and each averaging method's eigenvalues are set beside the Floquet exponents of the
-// orbit: how far the re-trimmed U and the matched exponents are from the Floquet result, at the
-// orbit's t = 0 state (the stroboscopic/VOC point) and at the averaged trim. Orders 1-3
-// (series), 1 (exact): apps/floquet_comparison.h.
+// orbit (with --U the amplitude is k U at factor k instead): how far the re-trimmed U and the
+// matched exponents are from the Floquet result, at the orbit's t = 0 state (the stroboscopic/VOC
+// point) and at the averaged trim. Orders 1-3 (series), 1 (exact): apps/floquet_comparison.h.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -68,8 +68,20 @@ void run(const ConvergenceCli& o) {
     methods = {o.compare};
   else
     throw std::invalid_argument("--compare '" + o.compare + "': use both, series or exact");
-  if (!o.U.empty())
-    throw std::invalid_argument("--U: the frequency study re-trims U at each omega");
+  // --U: the amplitude at factor 1; at factor k it is k U, so that the rate amplitude (and the
+  // averaged dynamics) stay while the excursion falls like 1/omega, as the re-trimmed U does.
+  double U_given = 0;
+  if (!o.U.empty()) {
+    size_t used = 0;
+    try {
+      U_given = std::stod(o.U, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != o.U.size() || !std::isfinite(U_given))
+      throw std::invalid_argument("--U " + o.U +
+                                  ": not a number (the amplitude per actuated joint at factor 1)");
+  }
   const ModelDescription base = readModelFile(o.model);
   if (!base.stroke) throw std::invalid_argument(o.model + ": no flapbody:stroke, no frequency");
   for (double k : factors)
@@ -90,10 +102,15 @@ void run(const ConvergenceCli& o) {
   for (double k : factors) {
     ModelDescription d = base;
     d.stroke->frequency *= k;
+    ConvergenceCli ok = o;
+    if (!o.U.empty()) {
+      d.stroke->amplitude = U_given * k;
+      ok.U = formatNumber(U_given * k);  // reads back as the same double
+    }
     const FlapModel model = FlapModel::build(d);
     progress("convergence: omega factor " + formatNumber(k));
-    OrbitRun r = solveOrbit(model, o, progress);
-    const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
+    OrbitRun r = solveOrbit(model, ok, progress);
+    const periodic::HoverFloquet f = analyzeFloquet(r, ok, progress);
     const auto cs = compareWithAveraging(model, r.orbit, f, methods, progress);
     nlohmann::json row;
     row["omega_factor"] = k;
