@@ -5,8 +5,9 @@
 // 1/omega), and each averaging method's eigenvalues are set beside the Floquet exponents of the
 // orbit: how far the re-trimmed U and the matched exponents are from the Floquet result, at the
 // orbit's t = 0 state (the stroboscopic/VOC point) and at the averaged trim, for orders 1-3 of
-// each method (apps/floquet_comparison.h). Then the observed order of each row against omega,
-// beside the theorem's (apps/convergence_orders.h).
+// each method (apps/floquet_comparison.h); with --U the amplitude is k U at factor k instead of
+// a trim. Then the observed order of each row against omega, beside the theorem's
+// (apps/convergence_orders.h).
 #include <cmath>
 #include <functional>
 #include <iomanip>
@@ -63,8 +64,24 @@ double exponentDistance(const AveragedComparison& c, const periodic::HoverFloque
 }
 
 constexpr const char* kInputScaling =
-    "U re-trimmed where the model has lift; a given amplitude and the harmonics scale with omega "
-    "(U / omega fixed), the bias tau_0 stays";
+    "U re-trimmed where the model has lift; a given amplitude (--U or the model's) and the "
+    "harmonics scale with omega (U / omega fixed), the bias tau_0 stays";
+
+/// --U: the amplitude per actuated joint at factor 1 (0 when not given).
+double parseGivenAmplitude(const std::string& text) {
+  if (text.empty()) return 0;
+  size_t used = 0;
+  double U = 0;
+  try {
+    U = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(U))
+    throw std::invalid_argument("--U " + text +
+                                ": not a number (the amplitude per actuated joint at factor 1)");
+  return U;
+}
 
 std::vector<std::string> parseMethods(const std::string& compare) {
   if (compare == "both") return {"series", "exact"};
@@ -126,13 +143,19 @@ nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base
   // The theorem's limit is omega -> infinity at a fixed U / omega: the given amplitudes (used
   // where U is not trimmed: a model without lift) scale with omega; the bias carries a weight
   // and stays.
-  if (d.stroke->amplitude) *d.stroke->amplitude *= k;
+  ConvergenceCli ok = o;
+  if (!o.U.empty()) {
+    d.stroke->amplitude = parseGivenAmplitude(o.U) * k;
+    ok.U = formatNumber(*d.stroke->amplitude);  // reads back as the same double
+  } else if (d.stroke->amplitude) {
+    *d.stroke->amplitude *= k;
+  }
   for (double& a : d.stroke->harmonics_cos) a *= k;
   for (double& b : d.stroke->harmonics_sin) b *= k;
   const FlapModel model = FlapModel::build(d);
   progress("convergence: omega factor " + formatNumber(k));
-  OrbitRun r = solveOrbit(model, o, progress);
-  const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
+  OrbitRun r = solveOrbit(model, ok, progress);
+  const periodic::HoverFloquet f = analyzeFloquet(r, ok, progress);
   const auto cs = compareWithAveraging(model, r.orbit, f, methods, o.at, progress);
   nlohmann::json row;
   row["omega_factor"] = k;
@@ -156,8 +179,7 @@ nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base
 void run(const ConvergenceCli& o) {
   const std::vector<double> factors = parseFactors(o.factors);
   const std::vector<std::string> methods = parseMethods(o.compare);
-  if (!o.U.empty())
-    throw std::invalid_argument("--U: the frequency study re-trims U at each omega");
+  parseGivenAmplitude(o.U);  // refused before any work
   const ModelDescription base = readModelFile(o.model);
   checkFrequencies(base, o.model, factors);
   const auto progress = stderrProgress();
