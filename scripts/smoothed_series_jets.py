@@ -303,14 +303,14 @@ def branch_field(P, sigmas, I, terms):
 
 
 def series_inverse(M):
-    M0 = np.array([[M[i][j].c[0] for j in range(4)] for i in range(4)])
-    M0i = np.linalg.inv(M0)
-    N = [[M[i][j] - M0[i, j] for j in range(4)] for i in range(4)]
-    A = [[sum((N[i][k] * M0i[k, j] for k in range(4)), Jet()) for j in range(4)]
-         for i in range(4)]  # N M0^-1
-    term = [[Jet.const(M0i[i, j]) for j in range(4)] for i in range(4)]
+    M_const = np.array([[M[i][j].c[0] for j in range(4)] for i in range(4)])
+    M_const_inv = np.linalg.inv(M_const)
+    N = [[M[i][j] - M_const[i, j] for j in range(4)] for i in range(4)]
+    A = [[sum((N[i][k] * M_const_inv[k, j] for k in range(4)), Jet()) for j in range(4)]
+         for i in range(4)]  # N M_const^-1
+    term = [[Jet.const(M_const_inv[i, j]) for j in range(4)] for i in range(4)]
     total = [[term[i][j] for j in range(4)] for i in range(4)]
-    for _ in range(DEG):  # M^-1 = M0^-1 sum_k (-N M0^-1)^k
+    for _ in range(DEG):  # M^-1 = M_const^-1 sum_k (-N M_const^-1)^k
         term = [[-sum((term[i][k] * A[k][j] for k in range(4)), Jet()) for j in range(4)]
                 for i in range(4)]
         total = [[total[i][j] + term[i][j] for j in range(4)] for i in range(4)]
