@@ -29,9 +29,7 @@ std::string numberText(double v) {
   return s.str();
 }
 
-}  // namespace
-
-ShootingResult solveShooting(const ShootingProblem& problem, const ShootingOptions& options) {
+void checkProblem(const ShootingProblem& problem) {
   if (!problem.residual && !problem.residual_batch)
     throw std::invalid_argument("solveShooting: no residual (set residual or residual_batch)");
   const int m = static_cast<int>(problem.initial_guess.size());
@@ -41,132 +39,62 @@ ShootingResult solveShooting(const ShootingProblem& problem, const ShootingOptio
   if (!problem.unknown_names.empty() && static_cast<int>(problem.unknown_names.size()) != m)
     throw std::invalid_argument("solveShooting: " + std::to_string(problem.unknown_names.size()) +
                                 " unknown names for " + std::to_string(m) + " unknowns");
-  const Eigen::VectorXd sy = scalesOrOnes(problem.unknown_scales, m, "unknown_scales");
-  const VectorMapBatch batch =
-      problem.residual_batch ? problem.residual_batch : serialBatch(problem.residual);
-  auto evaluate = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
-    if (problem.residual) return problem.residual(y);
-    return batch({y}).front();
-  };
+}
 
-  ShootingResult out;
-  out.y = problem.initial_guess;
-  out.residual = evaluate(out.y);
-  out.residual_evaluations = 1;
-  const int k = static_cast<int>(out.residual.size());
-  if (k == 0) throw std::invalid_argument("solveShooting: the residual is empty");
-  if (!out.residual.allFinite())
-    throw std::invalid_argument("solveShooting: the residual is not finite at the initial guess");
-  if (!problem.residual_names.empty() && static_cast<int>(problem.residual_names.size()) != k)
-    throw std::invalid_argument("solveShooting: " + std::to_string(problem.residual_names.size()) +
-                                " residual names for " + std::to_string(k) + " residuals");
-  const Eigen::VectorXd sr = scalesOrOnes(problem.residual_scales, k, "residual_scales");
-  auto scaledNorm = [&](const Eigen::VectorXd& r) {
-    return r.cwiseQuotient(sr).cwiseAbs().maxCoeff();
-  };
-  auto merit = [&](const Eigen::VectorXd& r) { return 0.5 * r.cwiseQuotient(sr).squaredNorm(); };
+/// The damped Newton iteration of the file comment, in scaled quantities z = y / s_y and
+/// r_s = r / s_r, with its counts and history kept in the result it builds.
+class ScaledNewton {
+ public:
+  ScaledNewton(const ShootingProblem& problem, const ShootingOptions& options)
+      : problem_(problem),
+        options_(options),
+        m_(static_cast<int>(problem.initial_guess.size())),
+        sy_(scalesOrOnes(problem.unknown_scales, m_, "unknown_scales")),
+        batch_(problem.residual_batch ? problem.residual_batch : serialBatch(problem.residual)) {}
 
-  out.scaled_residual = scaledNorm(out.residual);
-  {
+  /// r at the initial guess; it fixes the residual dimension k and the residual scales.
+  void start(ShootingResult& out) {
+    out.y = problem_.initial_guess;
+    out.residual = evaluate(out.y);
+    out.residual_evaluations = 1;
+    k_ = static_cast<int>(out.residual.size());
+    if (k_ == 0) throw std::invalid_argument("solveShooting: the residual is empty");
+    if (!out.residual.allFinite())
+      throw std::invalid_argument("solveShooting: the residual is not finite at the initial guess");
+    if (!problem_.residual_names.empty() && static_cast<int>(problem_.residual_names.size()) != k_)
+      throw std::invalid_argument(
+          "solveShooting: " + std::to_string(problem_.residual_names.size()) +
+          " residual names for " + std::to_string(k_) + " residuals");
+    sr_ = scalesOrOnes(problem_.residual_scales, k_, "residual_scales");
+    out.scaled_residual = scaledNorm(out.residual);
     ShootingIterate it;
     it.y = out.y;
     it.residual = out.residual;
     it.scaled_residual = out.scaled_residual;
-    out.history.push_back(it);
-    if (options.progress) options.progress(it);
+    record(out, it);
   }
 
-  MonodromyOptions jopt;
-  jopt.scales = sy;
-  jopt.relative_step = options.relative_step;
-  jopt.richardson = false;
-  jopt.evaluate_center = false;
-
-  out.stop_reason = "max_iterations";
-  while (true) {
-    if (out.scaled_residual <= options.residual_tolerance) {
-      out.converged = true;
-      out.stop_reason = "converged";
-      break;
-    }
-    if (out.iterations >= options.max_iterations) {
-      out.stop_reason = "max_iterations";
-      break;
-    }
-    // Jacobian by central differences (the h and h/2 pairs of differenceJacobian: its value
-    // without Richardson is the h pair; the h/2 pair serves its error estimate, unused here,
-    // so the cheaper 2m-point version is built directly).
-    std::vector<Eigen::VectorXd> points;
-    points.reserve(2 * m);
-    for (int j = 0; j < m; ++j) {
-      const double h = options.relative_step * sy(j);
-      Eigen::VectorXd p = out.y;
-      p(j) += h;
-      points.push_back(p);
-      p(j) = out.y(j) - h;
-      points.push_back(std::move(p));
-    }
-    const std::vector<Eigen::VectorXd> images = batch(points);
-    out.residual_evaluations += static_cast<int>(points.size());
-    if (images.size() != points.size())
-      throw std::invalid_argument("solveShooting: the residual batch returned " +
-                                  std::to_string(images.size()) + " images for " +
-                                  std::to_string(points.size()) + " points");
-    Eigen::MatrixXd J(k, m);
-    for (int j = 0; j < m; ++j) {
-      if (images[2 * j].size() != k || images[2 * j + 1].size() != k)
-        throw std::invalid_argument("solveShooting: the residual changed dimension");
-      J.col(j) = (images[2 * j] - images[2 * j + 1]) / (2.0 * options.relative_step * sy(j));
-    }
+  /// One Newton step with line search; false (and out.stop_reason set) when it cannot be taken.
+  bool step(ShootingResult& out) {
+    const Eigen::MatrixXd J = calcJacobian(out);
     if (!J.allFinite()) {
       out.stop_reason = "non-finite Jacobian";
-      break;
+      return false;
     }
     out.jacobian = J;
-    const Eigen::MatrixXd Js = sr.cwiseInverse().asDiagonal() * J * sy.asDiagonal();
-    const Eigen::VectorXd rs = out.residual.cwiseQuotient(sr);
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd s = svd.singularValues();
-    out.singular_values = s;
-    const double cut = options.rank_tolerance * (s.size() ? s(0) : 0.0);
-    Eigen::VectorXd dz = Eigen::VectorXd::Zero(m);
-    int rank = 0;
-    for (int i = 0; i < s.size(); ++i) {
-      if (!(s(i) > cut)) continue;
-      ++rank;
-      dz -= svd.matrixV().col(i) * (svd.matrixU().col(i).dot(rs) / s(i));
-    }
-    out.jacobian_rank = rank;
+    Eigen::VectorXd dz = calcLeastNormStep(J, out);
     const double step_max = dz.cwiseAbs().maxCoeff();
-    if (step_max > options.max_step) dz *= options.max_step / step_max;
+    if (step_max > options_.max_step) dz *= options_.max_step / step_max;
     const double scaled_step = dz.cwiseAbs().maxCoeff();
-    if (!(scaled_step > options.step_tolerance)) {
+    if (!(scaled_step > options_.step_tolerance)) {
       out.stop_reason = "stagnation";
-      break;
+      return false;
     }
-    const Eigen::VectorXd dy = dz.cwiseProduct(sy);
-    const double phi0 = merit(out.residual);
     double alpha = 1.0;
-    bool accepted = false;
     Eigen::VectorXd y_new, r_new;
-    for (int b = 0; b <= options.max_backtracks; ++b, alpha *= 0.5) {
-      y_new = out.y + alpha * dy;
-      bool ok = true;
-      try {
-        r_new = evaluate(y_new);
-        ok = r_new.size() == k && r_new.allFinite();
-      } catch (const std::exception&) {
-        ok = false;
-      }
-      ++out.residual_evaluations;
-      if (ok && merit(r_new) <= (1.0 - 2.0 * options.armijo * alpha) * phi0) {
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) {
+    if (!searchLine(out, dz.cwiseProduct(sy_), alpha, y_new, r_new)) {
       out.stop_reason = "line_search";
-      break;
+      return false;
     }
     out.y = y_new;
     out.residual = r_new;
@@ -179,31 +107,148 @@ ShootingResult solveShooting(const ShootingProblem& problem, const ShootingOptio
     it.scaled_residual = out.scaled_residual;
     it.scaled_step = alpha * scaled_step;
     it.line_search_factor = alpha;
-    it.jacobian_rank = rank;
-    out.history.push_back(it);
-    if (options.progress) options.progress(it);
+    it.jacobian_rank = out.jacobian_rank;
+    record(out, it);
+    return true;
   }
-  if (out.converged) return out;
 
-  int worst = 0;
-  out.residual.cwiseQuotient(sr).cwiseAbs().maxCoeff(&worst);
-  const std::string worst_name = problem.residual_names.empty() ? "r[" + std::to_string(worst) + "]"
-                                                                : problem.residual_names[worst];
-  std::string why =
-      out.stop_reason == "max_iterations"
-          ? "no convergence in " + std::to_string(options.max_iterations) + " iterations"
-      : out.stop_reason == "line_search"
-          ? "the line search found no decrease of ||r|| along the Newton step"
-      : out.stop_reason == "stagnation"
-          ? "the Newton step vanished with a non-zero residual (a least-squares "
-            "minimum or the residual's noise floor)"
-          : out.stop_reason;
+  /// Why the iteration stopped, for ShootingError: the reason, the last scaled residual and
+  /// its largest component by name.
+  std::string describeFailure(const ShootingResult& out) const {
+    int worst = 0;
+    out.residual.cwiseQuotient(sr_).cwiseAbs().maxCoeff(&worst);
+    const std::string worst_name = problem_.residual_names.empty()
+                                       ? "r[" + std::to_string(worst) + "]"
+                                       : problem_.residual_names[worst];
+    std::string why =
+        out.stop_reason == "max_iterations"
+            ? "no convergence in " + std::to_string(options_.max_iterations) + " iterations"
+        : out.stop_reason == "line_search"
+            ? "the line search found no decrease of ||r|| along the Newton step"
+        : out.stop_reason == "stagnation"
+            ? "the Newton step vanished with a non-zero residual (a least-squares "
+              "minimum or the residual's noise floor)"
+            : out.stop_reason;
+    return "shooting did not converge after " + std::to_string(out.iterations) +
+           " iterations: " + why + "; last scaled residual " + numberText(out.scaled_residual) +
+           " (tolerance " + numberText(options_.residual_tolerance) + "), largest component " +
+           worst_name + " = " + numberText(out.residual(worst));
+  }
+
+ private:
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& y) const {
+    if (problem_.residual) return problem_.residual(y);
+    return batch_({y}).front();
+  }
+  double scaledNorm(const Eigen::VectorXd& r) const {
+    return r.cwiseQuotient(sr_).cwiseAbs().maxCoeff();
+  }
+  double merit(const Eigen::VectorXd& r) const { return 0.5 * r.cwiseQuotient(sr_).squaredNorm(); }
+  void record(ShootingResult& out, const ShootingIterate& it) const {
+    out.history.push_back(it);
+    if (options_.progress) options_.progress(it);
+  }
+
+  /// Jacobian by central differences (the h and h/2 pairs of differenceJacobian: its value
+  /// without Richardson is the h pair; the h/2 pair serves its error estimate, unused here, so
+  /// the cheaper 2m-point version is built directly), all 2m points in one batch.
+  Eigen::MatrixXd calcJacobian(ShootingResult& out) const {
+    std::vector<Eigen::VectorXd> points;
+    points.reserve(2 * m_);
+    for (int j = 0; j < m_; ++j) {
+      const double h = options_.relative_step * sy_(j);
+      Eigen::VectorXd p = out.y;
+      p(j) += h;
+      points.push_back(p);
+      p(j) = out.y(j) - h;
+      points.push_back(std::move(p));
+    }
+    const std::vector<Eigen::VectorXd> images = batch_(points);
+    out.residual_evaluations += static_cast<int>(points.size());
+    if (images.size() != points.size())
+      throw std::invalid_argument("solveShooting: the residual batch returned " +
+                                  std::to_string(images.size()) + " images for " +
+                                  std::to_string(points.size()) + " points");
+    Eigen::MatrixXd J(k_, m_);
+    for (int j = 0; j < m_; ++j) {
+      if (images[2 * j].size() != k_ || images[2 * j + 1].size() != k_)
+        throw std::invalid_argument("solveShooting: the residual changed dimension");
+      J.col(j) = (images[2 * j] - images[2 * j + 1]) / (2.0 * options_.relative_step * sy_(j));
+    }
+    return J;
+  }
+
+  /// The least-norm step dz = -J_s^+ r_s, singular values below rank_tolerance x the largest
+  /// cut off: a symmetry of the problem (a free phase, a neutral offset) makes J_s singular.
+  Eigen::VectorXd calcLeastNormStep(const Eigen::MatrixXd& J, ShootingResult& out) const {
+    const Eigen::MatrixXd Js = sr_.cwiseInverse().asDiagonal() * J * sy_.asDiagonal();
+    const Eigen::VectorXd rs = out.residual.cwiseQuotient(sr_);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd s = svd.singularValues();
+    out.singular_values = s;
+    const double cut = options_.rank_tolerance * (s.size() ? s(0) : 0.0);
+    Eigen::VectorXd dz = Eigen::VectorXd::Zero(m_);
+    int rank = 0;
+    for (int i = 0; i < s.size(); ++i) {
+      if (!(s(i) > cut)) continue;
+      ++rank;
+      dz -= svd.matrixV().col(i) * (svd.matrixU().col(i).dot(rs) / s(i));
+    }
+    out.jacobian_rank = rank;
+    return dz;
+  }
+
+  /// Backtracking (alpha halved) until the Armijo decrease of the merit 1/2 |r_s|^2; a point
+  /// where the residual throws or is not finite counts as no decrease.
+  bool searchLine(ShootingResult& out, const Eigen::VectorXd& dy, double& alpha,
+                  Eigen::VectorXd& y_new, Eigen::VectorXd& r_new) const {
+    const double phi0 = merit(out.residual);
+    for (int b = 0; b <= options_.max_backtracks; ++b, alpha *= 0.5) {
+      y_new = out.y + alpha * dy;
+      bool ok = true;
+      try {
+        r_new = evaluate(y_new);
+        ok = r_new.size() == k_ && r_new.allFinite();
+      } catch (const std::exception&) {
+        ok = false;
+      }
+      ++out.residual_evaluations;
+      if (ok && merit(r_new) <= (1.0 - 2.0 * options_.armijo * alpha) * phi0) return true;
+    }
+    return false;
+  }
+
+  const ShootingProblem& problem_;
+  const ShootingOptions& options_;
+  const int m_;
+  const Eigen::VectorXd sy_;
+  const VectorMapBatch batch_;
+  int k_ = 0;
+  Eigen::VectorXd sr_;
+};
+
+}  // namespace
+
+ShootingResult solveShooting(const ShootingProblem& problem, const ShootingOptions& options) {
+  checkProblem(problem);
+  ScaledNewton newton(problem, options);
+  ShootingResult out;
+  newton.start(out);
+  out.stop_reason = "max_iterations";
+  while (true) {
+    if (out.scaled_residual <= options.residual_tolerance) {
+      out.converged = true;
+      out.stop_reason = "converged";
+      return out;
+    }
+    if (out.iterations >= options.max_iterations) {
+      out.stop_reason = "max_iterations";
+      break;
+    }
+    if (!newton.step(out)) break;
+  }
   // The message first: the result is moved into the exception afterwards.
-  const std::string message = "shooting did not converge after " + std::to_string(out.iterations) +
-                              " iterations: " + why + "; last scaled residual " +
-                              numberText(out.scaled_residual) + " (tolerance " +
-                              numberText(options.residual_tolerance) + "), largest component " +
-                              worst_name + " = " + numberText(out.residual(worst));
+  const std::string message = newton.describeFailure(out);
   throw ShootingError(message, std::move(out));
 }
 
