@@ -71,6 +71,172 @@ Eigen::VectorXd calcSymmetricState(const FlapModel& model, const SwitchedMechani
                            std::to_string(kMaxIterations) + " iterations");
 }
 
+/// The averaging of the chosen method: the series (truncated pullback of the construction's
+/// fields) or the exact pullback of the branch fields (exact_higher_order.h), both on the same
+/// branch-field fits.
+class HigherOrderMethod {
+ public:
+  HigherOrderMethod(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x_fit,
+                    const HigherOrderSettings& settings, const FirstOrderOptions& fo)
+      : exact_(settings.averaging.method == AveragingMethod::Exact) {
+    if (exact_) {
+      ExactHigherOrderOptions eo;
+      eo.fit = settings.fit;
+      pullback_ = std::make_unique<ExactHigherOrderAveraging>(sys, x_fit, eo);
+    } else {
+      HigherOrderSeriesOptions ho;
+      ho.construction = fo.construction;
+      ho.smoothing = fo.smoothing;
+      ho.fit = settings.fit;
+      series_ = std::make_unique<HigherOrderSeriesAveraging>(sys, x_fit, ho);
+    }
+  }
+  bool isExact() const { return exact_; }
+  FieldValue calcValue(const Eigen::VectorXd& x, const PeriodicInput& input, int k,
+                       bool with_error) {
+    return exact_ ? pullback_->calcValue(x, input, k, with_error)
+                  : series_->calcValue(x, input, k, with_error);
+  }
+  HigherOrderAnalysis analyze(const Eigen::VectorXd& x, const PeriodicInput& input, int order) {
+    return exact_ ? pullback_->analyze(x, input, order) : series_->analyze(x, input, order);
+  }
+  double getQuadraticDeviation() const {
+    return exact_ ? pullback_->getQuadraticDeviation() : series_->getQuadraticDeviation();
+  }
+  double getFitResidual() const {
+    return exact_ ? pullback_->getFitResidual() : series_->getFitResidual();
+  }
+  long getSystemEvaluations() const {
+    return exact_ ? pullback_->getSystemEvaluations() : series_->getSystemEvaluations();
+  }
+
+ private:
+  bool exact_;
+  std::unique_ptr<HigherOrderSeriesAveraging> series_;
+  std::unique_ptr<ExactHigherOrderAveraging> pullback_;
+};
+
+/// The balance row: the velocity row the input must balance, i.e. the largest (scaled) drift at
+/// tau = 0 (the weight: heave acceleration -g for a hover).
+int findBalanceRow(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x,
+                   const Eigen::VectorXd& rate_scale) {
+  const Eigen::VectorXd z = calcDrift(sys, x, SpeedModel::Branch);
+  int row = sys.nq;
+  for (int i = sys.nq; i < sys.size(); ++i)
+    if (std::abs(z[i]) / rate_scale[i] > std::abs(z[row]) / rate_scale[row]) row = i;
+  return row;
+}
+
+/// U from the balance row of Lambda_1 + .. + Lambda_k at the state x: secant iteration from U_1
+/// and U_1 (1 + 1e-3) (one evaluation per step; the row is a low-degree polynomial in U).
+double solveBalanceU(HigherOrderMethod& method, const FlapModel& model, const Eigen::VectorXd& x,
+                     const AveragedTrim& first, int row, const std::string& row_name,
+                     double tolerance, int k, int& iterations) {
+  constexpr int kMaxNewton = 30;
+  auto row_value = [&](double U) {
+    return method.calcValue(x, makeInput(model, U, first.bias), k, false).value[row];
+  };
+  double U0 = first.U, U1 = first.U * (1 + 1e-3);
+  double r0 = row_value(U0), r1 = row_value(U1);
+  bool converged = std::abs(r0) <= tolerance;
+  if (converged) U1 = U0, r1 = r0;
+  iterations = 0;
+  for (; iterations < kMaxNewton && !converged; ++iterations) {
+    if (!(std::abs(r1 - r0) > 0)) break;
+    const double U2 = U1 - r1 * (U1 - U0) / (r1 - r0);
+    U0 = U1;
+    r0 = r1;
+    U1 = U2;
+    r1 = row_value(U1);
+    converged = std::abs(r1) <= tolerance;
+  }
+  if (!converged || !(U1 > 0))
+    throw std::runtime_error(
+        "order-" + std::to_string(k) + " balance: U did not converge from the " + row_name +
+        " row (last U = " + formatNumber(U1) + ", residual " + formatNumber(r1) + ")");
+  return U1;
+}
+
+/// The paper's second-order balance: the state kept at the (first-order) averaged equilibrium
+/// and U solved from the balance row (the velocity row in which U acts most: lift against weight
+/// for a hover). Lambda_2 adds position-row terms that a zero-velocity state cannot balance
+/// (eq. 22 "ruins the mechanical structure"); the full residual of Lambda_1 + .. + Lambda_k is
+/// reported beside it (trim.trim.residual).
+void trimByBalanceRow(const FlapModel& model, const SwitchedMechanicalSystem& sys,
+                      const Eigen::VectorXd& rate_scale, HigherOrderMethod& method, int order,
+                      HigherOrderStability& out) {
+  const AveragedTrim& first = out.first_order_trim;
+  const Eigen::VectorXd x1 = out.trim.state;
+  const int row = findBalanceRow(sys, x1, rate_scale);
+  out.balance_row = sys.names[row];
+  const double tolerance = 1e-12 * rate_scale[row];
+  int iterations = 0;
+  const double U =
+      solveBalanceU(method, model, x1, first, row, out.balance_row, tolerance, order, iterations);
+  if (method.isExact() && order >= 2) {
+    // The same balance with Lambda_1 of the same (branch) fields: isolates what Lambda_2..k
+    // change from what the speed model changes (the first-order trim uses the physical one).
+    int first_iterations = 0;
+    out.first_order_balance_U = solveBalanceU(method, model, x1, first, row, out.balance_row,
+                                              tolerance, 1, first_iterations);
+  } else {
+    out.first_order_balance_U = first.U;
+  }
+  const FieldValue full = method.calcValue(x1, makeInput(model, U, first.bias), order, true);
+  TrimResult& t = out.trim.trim;
+  out.trim.U = U;
+  t.parameters = Eigen::VectorXd::Constant(1, U);
+  t.residual = full.value;
+  t.residual_error = full.error;
+  t.scaled_residual = full.value.cwiseQuotient(rate_scale);
+  t.residual_norm = t.scaled_residual.cwiseAbs().maxCoeff();
+  t.iterations = iterations;
+  t.converged = true;
+  t.stop_reason = "U from the " + out.balance_row + " row, state of the first-order trim";
+  t.residual_history = {};
+  out.trim.U_total = out.trim.U * static_cast<double>(model.getActuated().size());
+  out.trim.relative_difference = out.trim.U_eq19 > 0 ? out.trim.U / out.trim.U_eq19 - 1 : 0;
+  out.trim_relative_to_first_order = out.trim.U / first.U - 1;
+  out.trim_relative_to_first_order_balance = out.trim.U / out.first_order_balance_U - 1;
+}
+
+/// At a given U the residual that matters is the whole order-k field's, not Lambda_1's.
+void setOrderKResidual(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& rate_scale,
+                       HigherOrderStability& out) {
+  Eigen::VectorXd value = Eigen::VectorXd::Zero(sys.size());
+  Eigen::VectorXd error = Eigen::VectorXd::Zero(sys.size());
+  for (const auto& term : out.analysis.lambda) {
+    value += term.value;
+    if (term.error.size()) error += term.error.cwiseAbs();
+  }
+  setEvaluatedResidual(out.trim, value, error, rate_scale);
+}
+
+/// The stability of A_1 + .. + A_k for every k up to the order, in the model's coordinates and,
+/// where the model's mirror is verified (plugin/model_structure.h), in symmetric coordinates.
+void analyzeCumulativeJacobians(const FlapModel& model, const SwitchedMechanicalSystem& sys,
+                                int order, HigherOrderStability& out) {
+  StabilityOptions so;
+  so.coordinate_names = sys.names;
+  so.label_scale = sys.scale;
+  MatrixEstimate cumulative;
+  cumulative.value = Eigen::MatrixXd::Zero(sys.size(), sys.size());
+  cumulative.error = Eigen::MatrixXd::Zero(sys.size(), sys.size());
+  const MirrorCoordinates mirror = findMirrorCoordinates(model.getStructure());
+  out.has_symmetric = mirror.available;
+  out.symmetric_note = mirror.note;
+  for (int k = 0; k < order; ++k) {
+    cumulative.value += out.analysis.jacobian[k].value;
+    cumulative.error += out.analysis.jacobian[k].error;
+    out.A_by_order.push_back(cumulative);
+    out.stability_by_order.push_back(analyzeJacobian(cumulative, so));
+    if (mirror.available)
+      out.symmetric_by_order.push_back(decomposeSymmetric(cumulative, mirror.spec, so));
+  }
+  out.stability = out.stability_by_order.back();
+  if (mirror.available) out.symmetric = out.symmetric_by_order.back();
+}
+
 }  // namespace
 
 std::vector<std::string> findSymmetricOperatingPoint(
@@ -93,167 +259,42 @@ HigherOrderStability calcHigherOrderStability(const FlapModel& model,
   if (settings.order < 1 || settings.order > 3)
     throw std::invalid_argument("--order must be 1, 2 or 3 (got " + std::to_string(settings.order) +
                                 ")");
+  const int order = settings.order;
+  const bool symmetric = settings.operating_point == OperatingPointChoice::Symmetric;
   HigherOrderStability out;
-  out.order = settings.order;
+  out.order = order;
   out.operating_point = settings.operating_point;
   const FirstOrderOptions fo = makeFirstOrderOptions(model, settings.averaging);
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
-  const SimbodyScales scales = getScales(model);
+  const Eigen::VectorXd rate_scale = sys.scale * getScales(model).rate;
 
-  if (settings.operating_point == OperatingPointChoice::Symmetric)
-    requireFreeFlaps(sys, settings.averaging);
+  // The operating point: the first-order trim's state, or the symmetric hover beside it.
+  if (symmetric) requireFreeFlaps(sys, settings.averaging);
   out.first_order_trim = calcAveragedTrim(model, settings.averaging);
   const AveragedTrim& first = out.first_order_trim;
-  const bool symmetric = settings.operating_point == OperatingPointChoice::Symmetric;
   Eigen::VectorXd x_point = first.state;
   if (symmetric)
     x_point =
         calcSymmetricState(model, sys, settings.averaging, first, out.operating_point_positions);
-
-  // The averaging of the chosen method: the series (truncated pullback of the construction's
-  // fields) or the exact pullback of the branch fields (exact_higher_order.h), both on the same
-  // branch-field fits.
-  const bool exact = settings.averaging.method == AveragingMethod::Exact;
-  std::unique_ptr<HigherOrderSeriesAveraging> series;
-  std::unique_ptr<ExactHigherOrderAveraging> pullback;
-  if (exact) {
-    ExactHigherOrderOptions eo;
-    eo.fit = settings.fit;
-    pullback = std::make_unique<ExactHigherOrderAveraging>(sys, x_point, eo);
-  } else {
-    HigherOrderSeriesOptions ho;
-    ho.construction = fo.construction;
-    ho.smoothing = fo.smoothing;
-    ho.fit = settings.fit;
-    series = std::make_unique<HigherOrderSeriesAveraging>(sys, x_point, ho);
-  }
-  auto calcValue = [&](const Eigen::VectorXd& x, const PeriodicInput& input, int k,
-                       bool with_error) {
-    return exact ? pullback->calcValue(x, input, k, with_error)
-                 : series->calcValue(x, input, k, with_error);
-  };
-  const int order = settings.order;
-
+  HigherOrderMethod method(sys, x_point, settings, fo);
   out.trim = first;
   out.trim.state = x_point;
   if (symmetric)
     for (size_t k = 0; k < sys.switch_u.size(); ++k)
       out.trim.epsilon[k] = -x_point[sys.switch_u[k]];
   out.trimmed = !settings.averaging.U;
-  if (out.trimmed && (order >= 2 || symmetric)) {
-    // The paper's second-order balance: the state kept at the (first-order) averaged equilibrium
-    // and U solved from the balance row (the velocity row in which U acts most: lift against
-    // weight for a hover). Lambda_2 adds position-row terms that a zero-velocity state cannot
-    // balance (eq. 22 "ruins the mechanical structure"); the full residual of
-    // Lambda_1 + .. + Lambda_k is reported beside it (trim.trim.residual).
-    const Eigen::VectorXd& x1 = x_point;
-    const Eigen::VectorXd rs = sys.scale * scales.rate;
-    auto row_value = [&](double U, int k) {
-      return calcValue(x1, makeInput(model, U, first.bias), k, false).value;
-    };
-    // The balance row: the velocity row the input must balance, i.e. the largest (scaled) drift
-    // at tau = 0 (the weight: heave acceleration -g for a hover).
-    const Eigen::VectorXd z = calcDrift(sys, x1, SpeedModel::Branch);
-    int row = sys.nq;
-    for (int i = sys.nq; i < sys.size(); ++i)
-      if (std::abs(z[i]) / rs[i] > std::abs(z[row]) / rs[row]) row = i;
-    out.balance_row = sys.names[row];
-    constexpr int kMaxNewton = 30;
-    const double tolerance = 1e-12 * rs[row];
-    // U from the balance row of Lambda_1 + .. + Lambda_k: secant iteration from U_1 and
-    // U_1 (1 + 1e-3) (one evaluation per step; the row is a low-degree polynomial in U).
-    auto balance = [&](int k, int& iterations) {
-      double U0 = first.U, U1 = first.U * (1 + 1e-3);
-      double r0 = row_value(U0, k)[row], r1 = row_value(U1, k)[row];
-      bool converged = std::abs(r0) <= tolerance;
-      if (converged) U1 = U0, r1 = r0;
-      iterations = 0;
-      for (; iterations < kMaxNewton && !converged; ++iterations) {
-        if (!(std::abs(r1 - r0) > 0)) break;
-        const double U2 = U1 - r1 * (U1 - U0) / (r1 - r0);
-        U0 = U1;
-        r0 = r1;
-        U1 = U2;
-        r1 = row_value(U1, k)[row];
-        converged = std::abs(r1) <= tolerance;
-      }
-      if (!converged || !(U1 > 0))
-        throw std::runtime_error("order-" + std::to_string(k) +
-                                 " balance: U did not converge from the " + out.balance_row +
-                                 " row (last U = " + formatNumber(U1) + ", residual " +
-                                 formatNumber(r1) + ")");
-      return U1;
-    };
-    int iterations = 0;
-    const double U = balance(order, iterations);
-    if (exact && order >= 2) {
-      // The same balance with Lambda_1 of the same (branch) fields: isolates what Lambda_2..k
-      // change from what the speed model changes (the first-order trim uses the physical one).
-      int first_iterations = 0;
-      out.first_order_balance_U = balance(1, first_iterations);
-    } else {
-      out.first_order_balance_U = first.U;
-    }
-    const FieldValue full = calcValue(x1, makeInput(model, U, first.bias), order, true);
-    out.trim.U = U;
-    out.trim.trim.parameters = Eigen::VectorXd::Constant(1, U);
-    out.trim.trim.residual = full.value;
-    out.trim.trim.residual_error = full.error;
-    out.trim.trim.scaled_residual = full.value.cwiseQuotient(rs);
-    out.trim.trim.residual_norm = out.trim.trim.scaled_residual.cwiseAbs().maxCoeff();
-    out.trim.trim.iterations = iterations;
-    out.trim.trim.converged = true;
-    out.trim.trim.stop_reason =
-        "U from the " + out.balance_row + " row, state of the first-order trim";
-    out.trim.trim.residual_history = {};
-    out.trim.U_total = out.trim.U * static_cast<double>(model.getActuated().size());
-    out.trim.relative_difference = out.trim.U_eq19 > 0 ? out.trim.U / out.trim.U_eq19 - 1 : 0;
-    out.trim_relative_to_first_order = out.trim.U / first.U - 1;
-    out.trim_relative_to_first_order_balance = out.trim.U / out.first_order_balance_U - 1;
-  }
-  const Eigen::VectorXd& x = out.trim.state;
+  if (out.trimmed && (order >= 2 || symmetric))
+    trimByBalanceRow(model, sys, rate_scale, method, order, out);
+
   tellProgress(settings.averaging, "stability: Lambda_1..Lambda_" + std::to_string(order) +
                                        " and their Jacobians at the operating point");
-  out.analysis = exact ? pullback->analyze(x, makeInput(model, out.trim), order)
-                       : series->analyze(x, makeInput(model, out.trim), order);
-  if (!out.trimmed) {
-    // At a given U the residual that matters is the whole order-k field's, not Lambda_1's.
-    Eigen::VectorXd value = Eigen::VectorXd::Zero(sys.size());
-    Eigen::VectorXd error = Eigen::VectorXd::Zero(sys.size());
-    for (const auto& term : out.analysis.lambda) {
-      value += term.value;
-      if (term.error.size()) error += term.error.cwiseAbs();
-    }
-    setEvaluatedResidual(out.trim, value, error, sys.scale * scales.rate);
-  }
-
-  StabilityOptions so;
-  so.coordinate_names = sys.names;
-  so.label_scale = sys.scale;
-  MatrixEstimate cumulative;
-  cumulative.value = Eigen::MatrixXd::Zero(sys.size(), sys.size());
-  cumulative.error = Eigen::MatrixXd::Zero(sys.size(), sys.size());
-  // Symmetric coordinates only where the model's mirror is verified (plugin/model_structure.h).
-  const MirrorCoordinates mirror = findMirrorCoordinates(model.getStructure());
-  const bool symmetric_model = mirror.available;
-  const SymmetricCoordinateSpec& spec = mirror.spec;
-  out.has_symmetric = mirror.available;
-  out.symmetric_note = mirror.note;
-  for (int k = 0; k < order; ++k) {
-    cumulative.value += out.analysis.jacobian[k].value;
-    cumulative.error += out.analysis.jacobian[k].error;
-    out.A_by_order.push_back(cumulative);
-    out.stability_by_order.push_back(analyzeJacobian(cumulative, so));
-    if (symmetric_model) out.symmetric_by_order.push_back(decomposeSymmetric(cumulative, spec, so));
-  }
-  out.stability = out.stability_by_order.back();
-  if (symmetric_model) out.symmetric = out.symmetric_by_order.back();
+  out.analysis = method.analyze(out.trim.state, makeInput(model, out.trim), order);
+  if (!out.trimmed) setOrderKResidual(sys, rate_scale, out);
+  analyzeCumulativeJacobians(model, sys, order, out);
   out.method = settings.averaging.method;
-  out.fit_quadratic_deviation =
-      exact ? pullback->getQuadraticDeviation() : series->getQuadraticDeviation();
-  out.fit_residual = exact ? pullback->getFitResidual() : series->getFitResidual();
-  out.system_evaluations = first.system_evaluations + (exact ? pullback->getSystemEvaluations()
-                                                             : series->getSystemEvaluations());
+  out.fit_quadratic_deviation = method.getQuadraticDeviation();
+  out.fit_residual = method.getFitResidual();
+  out.system_evaluations = first.system_evaluations + method.getSystemEvaluations();
   return out;
 }
 
