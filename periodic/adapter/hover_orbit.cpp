@@ -50,6 +50,168 @@ std::string formatShort(double v) {
   return o.str();
 }
 
+/// U: given, or the guess of the trim; without a drift condition the model's amplitude. A U
+/// whose flap semi-amplitude exceeds 180 deg has no periodic hover and is refused.
+double chooseAmplitudeGuess(const FlapPeriodMap& map, const FlapModel& model,
+                            const HoverOrbitOptions& o, const HoverFigures& h, bool trimmed) {
+  double U_guess = 0;
+  if (o.U)
+    U_guess = *o.U;
+  else if (trimmed)
+    U_guess = o.U_guess ? *o.U_guess : h.U_trim_eq19;
+  else
+    U_guess = map.getAmplitude();
+  if (trimmed && !(U_guess > 0))
+    throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
+                                formatShort(h.U_trim_eq19) + " N m): give --U or a guess");
+  if (calcFlapAmplitude(h, U_guess) > kMaxFlapSemiAmplitude)
+    throw std::invalid_argument(
+        model.getDescription().file + ": U = " + formatShort(U_guess) +
+        " N m needs a flap semi-amplitude of " +
+        formatShort(calcFlapAmplitude(h, U_guess) * 180 / M_PI) +
+        " deg (above 180 deg the stroke sweeps more than a full turn): no periodic hover");
+  return U_guess;
+}
+
+/// The settled guess with the caller's coordinates (by name) put in.
+Eigen::VectorXd makeInitialGuess(const FlapModel& model, const HoverOrbitOptions& o,
+                                 const std::vector<std::string>& names, double U_guess) {
+  if (o.progress) o.progress("orbit: settling the forced motion on its periodic response");
+  Eigen::VectorXd guess = makeGuessState(model, U_guess, o.settle_periods);
+  for (const auto& [name, value] : o.initial) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      std::string all;
+      for (const auto& s : names) all += (all.empty() ? "" : ", ") + s;
+      throw std::invalid_argument("unknown coordinate '" + name + "' (the state is: " + all + ")");
+    }
+    guess[it - names.begin()] = value;
+  }
+  return guess;
+}
+
+/// The shooting unknowns in the (symmetric) reduced coordinates: the cyclic positions stay at
+/// the guess (they only place the orbit), the other reduced coordinates are unknowns, and U
+/// too when trimmed; the residual is periodicity of the unknowns and, when trimmed, zero net
+/// drift of the cyclic ones.
+struct ReducedUnknowns {
+  Eigen::MatrixXd E, R;  ///< expand (n x n_s) and restrict (n_s x n)
+  Eigen::VectorXd guess_reduced, reduced_scale;
+  std::vector<bool> is_cyclic;
+  std::vector<int> free_index, residual_index;
+  int m_state = 0, m = 0, k = 0;
+
+  ReducedUnknowns(const OrbitStructure& st, bool symmetric, bool trimmed,
+                  const Eigen::VectorXd& guess, const Eigen::VectorXd& scale) {
+    const int n = static_cast<int>(guess.size());
+    E = symmetric ? st.expand : Eigen::MatrixXd::Identity(n, n);
+    R = symmetric ? st.restrict : Eigen::MatrixXd::Identity(n, n);
+    guess_reduced = R * guess;
+    const int n_s = static_cast<int>(E.cols());
+    is_cyclic.assign(n_s, false);
+    for (int c : st.cyclic)
+      for (int j = 0; j < n_s; ++j)
+        if (R(j, c) != 0) is_cyclic[j] = true;
+    reduced_scale = R * scale;
+    for (int j = 0; j < n_s; ++j) {
+      if (!is_cyclic[j]) free_index.push_back(j);
+      if (!is_cyclic[j] || trimmed) residual_index.push_back(j);
+    }
+    m_state = static_cast<int>(free_index.size());
+    m = m_state + (trimmed ? 1 : 0);
+    k = static_cast<int>(residual_index.size());
+  }
+  Eigen::VectorXd toState(const Eigen::VectorXd& y) const {
+    Eigen::VectorXd r = guess_reduced;
+    for (int i = 0; i < m_state; ++i) r[free_index[i]] = y[i];
+    return Eigen::VectorXd(E * r);
+  }
+  Eigen::VectorXd residualOf(const Eigen::VectorXd& x0, const Eigen::VectorXd& xT) const {
+    const Eigen::VectorXd d = R * (xT - x0);
+    Eigen::VectorXd r(k);
+    for (int i = 0; i < k; ++i) r[i] = d[residual_index[i]];
+    return r;
+  }
+};
+
+/// Runs the period map on every point, points of the same U together: each point carries its
+/// own U when trimmed, and the batch sets the amplitude on every thread's field before running.
+std::vector<Eigen::VectorXd> runShootingBatch(FlapPeriodMap& map, const ReducedUnknowns& u,
+                                              bool trimmed, double U_fixed,
+                                              const std::vector<Eigen::VectorXd>& ys) {
+  std::vector<Eigen::VectorXd> images(ys.size());
+  std::vector<size_t> order(ys.size());
+  for (size_t i = 0; i < ys.size(); ++i) order[i] = i;
+  auto U_of = [&](size_t i) { return trimmed ? ys[i][u.m_state] : U_fixed; };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return U_of(a) < U_of(b); });
+  size_t begin = 0;
+  while (begin < order.size()) {
+    size_t end = begin;
+    while (end < order.size() && U_of(order[end]) == U_of(order[begin])) ++end;
+    std::vector<Eigen::VectorXd> x0s;
+    for (size_t i = begin; i < end; ++i) x0s.push_back(u.toState(ys[order[i]]));
+    map.setAmplitude(U_of(order[begin]));
+    const std::vector<Eigen::VectorXd> xTs = map.batch()(x0s);
+    for (size_t i = begin; i < end; ++i)
+      images[order[i]] = u.residualOf(x0s[i - begin], xTs[i - begin]);
+    begin = end;
+  }
+  return images;
+}
+
+/// The guess, scales and names of the unknowns and residuals (names for the failure message).
+ShootingProblem makeShootingProblem(const ReducedUnknowns& u, const OrbitStructure& st,
+                                    bool trimmed, double U_guess) {
+  ShootingProblem p;
+  p.initial_guess.resize(u.m);
+  p.unknown_scales.resize(u.m);
+  p.residual_scales.resize(u.k);
+  for (int i = 0; i < u.m_state; ++i) {
+    p.initial_guess[i] = u.guess_reduced[u.free_index[i]];
+    p.unknown_scales[i] = u.reduced_scale[u.free_index[i]];
+    p.unknown_names.push_back(st.reduced_names[u.free_index[i]] + "(0)");
+  }
+  if (trimmed) {
+    p.initial_guess[u.m_state] = U_guess;
+    p.unknown_scales[u.m_state] = std::abs(U_guess);
+    p.unknown_names.push_back("U");
+  }
+  for (int i = 0; i < u.k; ++i) {
+    const int j = u.residual_index[i];
+    p.residual_scales[i] = u.reduced_scale[j];
+    p.residual_names.push_back((u.is_cyclic[j] ? "net drift of " : "periodicity of ") +
+                               st.reduced_names[j]);
+  }
+  return p;
+}
+
+/// One period from the solved x*(0): its residual over the imposed entries, the branches at
+/// t = 0, the reversal times and the mean and amplitude of each switch's flap angle.
+void describeOrbit(FlapPeriodMap& map, const FlapVectorField& field, HoverOrbit& out) {
+  const OrbitStructure& st = out.structure;
+  const Eigen::VectorXd& scale = field.getScale();
+  map.setAmplitude(out.U);
+  const FlowResult run = map.run(out.x0, 1.0, true, 1);
+  out.x_T = run.x;
+  out.residual = out.x_T - out.x0;
+  out.scaled_residual = 0;
+  for (int i = 0; i < field.size(); ++i) {
+    const bool cyclic = std::find(st.cyclic.begin(), st.cyclic.end(), i) != st.cyclic.end();
+    if (cyclic && !out.trimmed) continue;
+    out.scaled_residual = std::max(out.scaled_residual, std::abs(out.residual[i]) / scale[i]);
+  }
+  out.sigma0 = map.initialBranchesAt(out.x0);
+  for (const SwitchEvent& e : run.events) out.reversal_times.push_back(e.time);
+  const auto& wings = field.getSwitchWings();
+  for (size_t w = 0; w < wings.size(); ++w) {
+    const int qi = field.getSwitchAngleIndex()[w];
+    const auto [mean, amplitude] = sampledMeanAndAmplitude(run.samples, qi);
+    out.mean_flap.push_back(mean);
+    out.flap_amplitude.push_back(amplitude);
+  }
+}
+
 }  // namespace
 
 std::pair<double, double> sampledMeanAndAmplitude(const std::vector<FlowSample>& samples, int i) {
@@ -70,8 +232,6 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
   if (!(o.accuracy > 0 && o.accuracy < 1))
     throw std::invalid_argument("accuracy must lie in (0, 1), got " + formatShort(o.accuracy));
   const long evaluations_before = map.getEvaluations();
-  const int n = field.size();
-  const Eigen::VectorXd& scale = field.getScale();
 
   HoverOrbit out;
   out.state_names = field.getNames();
@@ -82,118 +242,21 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
   // model without lift (a forced pendulum, a slider) keeps its own amplitude.
   const HoverFigures h = calcHoverFigures(model);
   out.trimmed = !o.U && !st.cyclic.empty() && h.U_trim_eq19 > 0;
-
-  // U: given, or the guess of the trim; without a drift condition the model's amplitude.
-  if (o.U)
-    out.U_guess = *o.U;
-  else if (out.trimmed)
-    out.U_guess = o.U_guess ? *o.U_guess : h.U_trim_eq19;
-  else
-    out.U_guess = map.getAmplitude();
-  if (out.trimmed && !(out.U_guess > 0))
-    throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
-                                formatShort(h.U_trim_eq19) + " N m): give --U or a guess");
-  if (calcFlapAmplitude(h, out.U_guess) > kMaxFlapSemiAmplitude)
-    throw std::invalid_argument(
-        model.getDescription().file + ": U = " + formatShort(out.U_guess) +
-        " N m needs a flap semi-amplitude of " +
-        formatShort(calcFlapAmplitude(h, out.U_guess) * 180 / M_PI) +
-        " deg (above 180 deg the stroke sweeps more than a full turn): no periodic hover");
+  out.U_guess = chooseAmplitudeGuess(map, model, o, h, out.trimmed);
   map.setAmplitude(out.U_guess);
 
-  // Initial guess of the state.
-  if (o.progress) o.progress("orbit: settling the forced motion on its periodic response");
-  Eigen::VectorXd guess = makeGuessState(model, out.U_guess, o.settle_periods);
-  for (const auto& [name, value] : o.initial) {
-    const auto it = std::find(out.state_names.begin(), out.state_names.end(), name);
-    if (it == out.state_names.end()) {
-      std::string all;
-      for (const auto& s : out.state_names) all += (all.empty() ? "" : ", ") + s;
-      throw std::invalid_argument("unknown coordinate '" + name + "' (the state is: " + all + ")");
-    }
-    guess[it - out.state_names.begin()] = value;
-  }
+  const Eigen::VectorXd guess = makeInitialGuess(model, o, out.state_names, out.U_guess);
   out.solved_symmetric = o.use_symmetry && st.mirror_symmetric;
-  const Eigen::MatrixXd E = out.solved_symmetric ? st.expand : Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd R = out.solved_symmetric ? st.restrict : Eigen::MatrixXd::Identity(n, n);
-  const Eigen::VectorXd guess_reduced = R * guess;
-  out.guess = E * guess_reduced;  // symmetrized (the mean flap is the left wing's)
-  const int n_s = static_cast<int>(E.cols());
+  const ReducedUnknowns unknowns(st, out.solved_symmetric, out.trimmed, guess, field.getScale());
+  out.guess = unknowns.E * unknowns.guess_reduced;  // symmetrized (the mean flap is the left's)
 
-  // Reduced indices: cyclic ones stay at the guess; the rest are unknowns.
-  std::vector<bool> is_cyclic(n_s, false);
-  for (int c : st.cyclic)
-    for (int j = 0; j < n_s; ++j)
-      if (R(j, c) != 0) is_cyclic[j] = true;
-  std::vector<int> free_index, residual_index;
-  const Eigen::VectorXd reduced_scale = R * scale;
-  for (int j = 0; j < n_s; ++j) {
-    if (!is_cyclic[j]) free_index.push_back(j);
-    if (!is_cyclic[j] || out.trimmed) residual_index.push_back(j);
-  }
-  const int m_state = static_cast<int>(free_index.size());
-  const int m = m_state + (out.trimmed ? 1 : 0);
-  const int k = static_cast<int>(residual_index.size());
-
-  auto toState = [&, guess_reduced](const Eigen::VectorXd& y) {
-    Eigen::VectorXd r = guess_reduced;
-    for (int i = 0; i < m_state; ++i) r[free_index[i]] = y[i];
-    return Eigen::VectorXd(E * r);
-  };
-  auto residualOf = [&](const Eigen::VectorXd& x0, const Eigen::VectorXd& xT) {
-    const Eigen::VectorXd d = R * (xT - x0);
-    Eigen::VectorXd r(k);
-    for (int i = 0; i < k; ++i) r[i] = d[residual_index[i]];
-    return r;
-  };
-
-  ShootingProblem p;
-  p.initial_guess.resize(m);
-  p.unknown_scales.resize(m);
-  p.residual_scales.resize(k);
-  for (int i = 0; i < m_state; ++i) {
-    p.initial_guess[i] = guess_reduced[free_index[i]];
-    p.unknown_scales[i] = reduced_scale[free_index[i]];
-    p.unknown_names.push_back(st.reduced_names[free_index[i]] + "(0)");
-  }
-  if (out.trimmed) {
-    p.initial_guess[m_state] = out.U_guess;
-    p.unknown_scales[m_state] = std::abs(out.U_guess);
-    p.unknown_names.push_back("U");
-  }
-  for (int i = 0; i < k; ++i) {
-    const int j = residual_index[i];
-    p.residual_scales[i] = reduced_scale[j];
-    p.residual_names.push_back((is_cyclic[j] ? "net drift of " : "periodicity of ") +
-                               st.reduced_names[j]);
-  }
   const bool trimmed = out.trimmed;
   const double U_fixed = out.U_guess;
-  // Each point carries its own U: evaluate points with the same U together (the batch sets
-  // the amplitude on every thread's field before running them).
-  p.residual_batch = [&, trimmed, U_fixed](const std::vector<Eigen::VectorXd>& ys) {
-    std::vector<Eigen::VectorXd> images(ys.size());
-    std::vector<size_t> order(ys.size());
-    for (size_t i = 0; i < ys.size(); ++i) order[i] = i;
-    auto U_of = [&](size_t i) { return trimmed ? ys[i][m_state] : U_fixed; };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return U_of(a) < U_of(b); });
-    size_t begin = 0;
-    while (begin < order.size()) {
-      size_t end = begin;
-      while (end < order.size() && U_of(order[end]) == U_of(order[begin])) ++end;
-      std::vector<Eigen::VectorXd> x0s;
-      for (size_t i = begin; i < end; ++i) x0s.push_back(toState(ys[order[i]]));
-      map.setAmplitude(U_of(order[begin]));
-      const std::vector<Eigen::VectorXd> xTs = map.batch()(x0s);
-      for (size_t i = begin; i < end; ++i)
-        images[order[i]] = residualOf(x0s[i - begin], xTs[i - begin]);
-      begin = end;
-    }
-    return images;
+  ShootingProblem p = makeShootingProblem(unknowns, st, trimmed, out.U_guess);
+  p.residual_batch = [&map, &unknowns, trimmed, U_fixed](const std::vector<Eigen::VectorXd>& ys) {
+    return runShootingBatch(map, unknowns, trimmed, U_fixed, ys);
   };
-  p.residual = [&](const Eigen::VectorXd& y) { return p.residual_batch({y})[0]; };
-
+  p.residual = [batch = p.residual_batch](const Eigen::VectorXd& y) { return batch({y})[0]; };
   ShootingOptions so;
   so.residual_tolerance = o.accuracy;
   so.max_iterations = o.max_iterations;
@@ -204,27 +267,9 @@ HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& o) {
     };
   out.shooting = solveShooting(p, so);  // throws ShootingError
 
-  out.U = trimmed ? out.shooting.y[m_state] : U_fixed;
-  out.x0 = toState(out.shooting.y);
-  map.setAmplitude(out.U);
-  const FlowResult run = map.run(out.x0, 1.0, true, 1);
-  out.x_T = run.x;
-  out.residual = out.x_T - out.x0;
-  out.scaled_residual = 0;
-  for (int i = 0; i < n; ++i) {
-    const bool cyclic = std::find(st.cyclic.begin(), st.cyclic.end(), i) != st.cyclic.end();
-    if (cyclic && !trimmed) continue;
-    out.scaled_residual = std::max(out.scaled_residual, std::abs(out.residual[i]) / scale[i]);
-  }
-  out.sigma0 = map.initialBranchesAt(out.x0);
-  for (const SwitchEvent& e : run.events) out.reversal_times.push_back(e.time);
-  const auto& wings = field.getSwitchWings();
-  for (size_t w = 0; w < wings.size(); ++w) {
-    const int qi = field.getSwitchAngleIndex()[w];
-    const auto [mean, amplitude] = sampledMeanAndAmplitude(run.samples, qi);
-    out.mean_flap.push_back(mean);
-    out.flap_amplitude.push_back(amplitude);
-  }
+  out.U = trimmed ? out.shooting.y[unknowns.m_state] : U_fixed;
+  out.x0 = unknowns.toState(out.shooting.y);
+  describeOrbit(map, field, out);
   out.evaluations = map.getEvaluations() - evaluations_before;
   return out;
 }
