@@ -763,6 +763,199 @@ Eigen::VectorXd calcToleranceDensity(const Eigen::VectorXd& magnitude, const Eig
   return relative_tolerance * multiplicity * magnitude.cwiseMax(floor) / period;
 }
 
+/// The window integrated: the period, or half of it where s is mirror-symmetric (then counted
+/// twice).
+struct PullbackWindow {
+  std::vector<double> breakpoints;
+  double multiplicity = 1.0;
+};
+
+PullbackWindow choosePullbackWindow(const PeriodicInput& input,
+                                    const std::vector<double>& breakpoints,
+                                    const ExactPullbackOptions& options) {
+  PullbackWindow w{breakpoints, 1.0};
+  if (options.use_mirror_symmetry) {
+    if (const std::optional<double> t_e = findMirrorInstant(input, options.samples_per_harmonic)) {
+      const double period = input.getPeriod();
+      w.breakpoints = windowBreakpoints(breakpoints, period, *t_e, 0.5 * period);
+      w.multiplicity = 2.0;
+    }
+  }
+  return w;
+}
+
+/// The window's integrals of [F; Z0(phi)] (2n entries) with their error bounds and counts.
+struct PullbackSums {
+  Eigen::VectorXd value, error;
+  int nodes = 0;
+  int drift_evaluations = 0;
+  int unconverged_pieces = 0;
+};
+
+/// Gauss-Legendre on each piece, bisected until the halves agree with the whole.
+PullbackSums integrateGaussLegendre(SwitchedFlow& flow, const PeriodicInput& input,
+                                    const ExactPullbackOptions& options, const PullbackWindow& w,
+                                    const Eigen::VectorXd& scale, int n) {
+  PullbackSums sums{Eigen::VectorXd::Zero(2 * n), Eigen::VectorXd::Zero(2 * n)};
+  const int pieces = static_cast<int>(w.breakpoints.size()) - 1;
+  ExactQuadrature quadrature(flow, input, options);
+  std::vector<PieceSum> wholes;
+  Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(2 * n);
+  for (int p = 0; p < pieces; ++p) {
+    wholes.push_back(quadrature.integrate(w.breakpoints[p], w.breakpoints[p + 1]));
+    magnitude += wholes.back().absolute;
+  }
+  const Eigen::VectorXd density = calcToleranceDensity(magnitude, scale, options.relative_tolerance,
+                                                       w.multiplicity, input.getPeriod());
+  for (int p = 0; p < pieces; ++p) {
+    bool converged = true;
+    quadrature.refine(w.breakpoints[p], w.breakpoints[p + 1], wholes[p], density, 1, sums.value,
+                      sums.error, converged);
+    if (!converged) ++sums.unconverged_pieces;
+  }
+  sums.nodes = quadrature.getNodes();
+  sums.drift_evaluations = quadrature.getDriftEvaluations();
+  return sums;
+}
+
+/// The differences d_k = |S_k - S_(k-1)| of one piece's last three levels.
+struct LevelDifferences {
+  Eigen::VectorXd d, d1, d2;
+  void push(Eigen::VectorXd next) {
+    d2 = std::move(d1);
+    d1 = std::move(d);
+    d = std::move(next);
+  }
+};
+
+// The error estimate of S_k per component from d_k and the two differences before it: where
+// they fall fast (rho = the larger of d_k / d_(k-1) and d_(k-1) / d_(k-2), <= 0.1) by the
+// geometric tail bound 2 d_k rho / (1 - rho); otherwise d_k itself (the error of the coarser
+// level). The larger of two ratios because the convergence can slow down by orders of
+// magnitude from one level to the next when a steep region next to an end starts to be
+// resolved (test_pullback_quadrature: errors 2e-4, 3e-10, 1e-13 at levels 1-3, ratios 1e-6
+// then 4e-4).
+Eigen::VectorXd estimateTanhSinhError(const LevelDifferences& h) {
+  constexpr double kMaxRatio = 0.1;
+  constexpr double kTailSafety = 2.0;
+  Eigen::VectorXd e = h.d;
+  if (h.d1.size() == 0 || h.d2.size() == 0) return e;
+  for (Eigen::Index i = 0; i < h.d.size(); ++i) {
+    if (!(h.d1(i) > 0) || !(h.d2(i) > 0) || !std::isfinite(h.d2(i))) continue;
+    const double rho = std::max(h.d(i) / h.d1(i), h.d1(i) / h.d2(i));
+    if (rho <= kMaxRatio) e(i) = kTailSafety * h.d(i) * rho / (1 - rho);
+  }
+  return e;
+}
+
+/// Tanh-sinh on each piece: a piece is kept when the error estimate of its last level meets
+/// its share of the tolerance; otherwise the next level, and past the maximum level the two
+/// halves (to max_depth).
+class AdaptiveTanhSinh {
+ public:
+  AdaptiveTanhSinh(SwitchedFlow& flow, const PeriodicInput& input,
+                   const ExactPullbackOptions& options, int n)
+      : flow_(flow),
+        input_(input),
+        options_(options),
+        n_(n),
+        min_level_(std::max(1, std::min(options.tanh_sinh_min_level, options.tanh_sinh_max_level))),
+        max_level_(std::max(min_level_, options.tanh_sinh_max_level)) {
+    sums_.value = Eigen::VectorXd::Zero(2 * n);
+    sums_.error = Eigen::VectorXd::Zero(2 * n);
+  }
+
+  PullbackSums integrate(const PullbackWindow& w, const Eigen::VectorXd& scale) {
+    // Every piece to the minimum level first: the period integral of |F| sets the tolerance.
+    const int pieces = static_cast<int>(w.breakpoints.size()) - 1;
+    std::vector<Pending> started;
+    Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(2 * n_);
+    for (int p = 0; p < pieces; ++p) {
+      started.push_back(startPiece(w.breakpoints[p], w.breakpoints[p + 1], 0));
+      magnitude += started.back().piece.getSum().absolute;
+    }
+    density_ = calcToleranceDensity(magnitude, scale, options_.relative_tolerance, w.multiplicity,
+                                    input_.getPeriod());
+    std::vector<Pending> stack(started.rbegin(), started.rend());
+    while (!stack.empty()) {
+      Pending top = std::move(stack.back());
+      stack.pop_back();
+      const bool converged = raiseUntilConverged(top);
+      if (!converged && top.depth < options_.max_depth) {
+        const double a = top.piece.getBegin(), b = top.piece.getEnd(), mid = 0.5 * (a + b);
+        for (double end : {b, mid})  // left half on top of the stack
+          stack.push_back(startPiece(end == b ? mid : a, end, top.depth + 1));
+        continue;
+      }
+      if (!converged) ++sums_.unconverged_pieces;
+      const PieceSum& sum = top.piece.getSum();
+      sums_.value += sum.value;
+      sums_.error += top.difference + sum.error + 16 * kEps * sum.absolute;
+    }
+    return sums_;
+  }
+
+ private:
+  struct Pending {
+    TanhSinhPiece piece;
+    Eigen::VectorXd difference;  // the error estimate of the current level
+    int depth;
+    LevelDifferences history;
+  };
+
+  void evaluate(double t, Eigen::VectorXd& v, Eigen::VectorXd& e) {
+    const PullbackIntegrand f = calcPullbackIntegrand(flow_, input_, t);
+    ++sums_.nodes;
+    sums_.drift_evaluations += f.drift_evaluations;
+    v.resize(2 * n_);
+    v << f.pullback.value, f.flown_drift.value;
+    e.resize(2 * n_);
+    e << f.pullback.error, f.flown_drift.error;
+  }
+
+  // Levels up to `level`; returns the error estimate of the last.
+  Eigen::VectorXd raiseTo(Pending& w, int level) {
+    auto integrand = [this](double t, Eigen::VectorXd& v, Eigen::VectorXd& e) {
+      evaluate(t, v, e);
+    };
+    while (w.piece.getLevel() < level) w.history.push(w.piece.addLevel(integrand));
+    return estimateTanhSinhError(w.history);
+  }
+
+  Pending startPiece(double a, double b, int depth) {
+    Pending w{TanhSinhPiece(a, b, n_), Eigen::VectorXd(), depth, LevelDifferences()};
+    w.difference = raiseTo(w, min_level_);
+    return w;
+  }
+
+  bool isConverged(const Pending& w) const {
+    const double length = w.piece.getEnd() - w.piece.getBegin();
+    for (Eigen::Index i = 0; i < w.difference.size(); ++i) {
+      const double tolerance = options_.absolute_tolerance * length + density_(i) * length +
+                               64 * kEps * w.piece.getSum().absolute(i);
+      if (!(w.difference(i) <= tolerance)) return false;
+    }
+    return true;
+  }
+
+  bool raiseUntilConverged(Pending& w) {
+    bool converged = isConverged(w);
+    while (!converged && w.piece.getLevel() < max_level_) {
+      w.difference = raiseTo(w, w.piece.getLevel() + 1);
+      converged = isConverged(w);
+    }
+    return converged;
+  }
+
+  SwitchedFlow& flow_;
+  const PeriodicInput& input_;
+  const ExactPullbackOptions& options_;
+  const int n_;
+  const int min_level_, max_level_;
+  Eigen::VectorXd density_;
+  PullbackSums sums_;
+};
+
 }  // namespace
 
 ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys,
@@ -776,156 +969,21 @@ ExactPullbackResult calcExactPullbackAverage(const MechanicalPullbackSystem& sys
   const std::vector<double> levels = flow.calcCrossingLevels(s_min, s_max);
   ExactPullbackResult result;
   result.breakpoints = calcPrimitiveBreakpoints(input, levels, options.samples_per_harmonic);
-  // The window integrated: the period, or half of it where s is mirror-symmetric.
-  std::vector<double> window = result.breakpoints;
-  double multiplicity = 1.0;
-  if (options.use_mirror_symmetry) {
-    if (const std::optional<double> t_e = findMirrorInstant(input, options.samples_per_harmonic)) {
-      window = windowBreakpoints(result.breakpoints, period, *t_e, 0.5 * period);
-      multiplicity = 2.0;
-    }
-  }
-  result.pieces = static_cast<int>(window.size()) - 1;
+  const PullbackWindow window = choosePullbackWindow(input, result.breakpoints, options);
+  result.pieces = static_cast<int>(window.breakpoints.size()) - 1;
 
-  Eigen::VectorXd value = Eigen::VectorXd::Zero(2 * n);
-  Eigen::VectorXd error = Eigen::VectorXd::Zero(2 * n);
-  int drift_evaluations = 0;
-  int nodes = 0;
-  if (options.quadrature == PullbackQuadrature::GaussLegendre) {
-    ExactQuadrature quadrature(flow, input, options);
-    std::vector<PieceSum> wholes;
-    Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(2 * n);
-    for (int p = 0; p < result.pieces; ++p) {
-      wholes.push_back(quadrature.integrate(window[p], window[p + 1]));
-      magnitude += wholes.back().absolute;
-    }
-    const Eigen::VectorXd density =
-        calcToleranceDensity(magnitude, scale, options.relative_tolerance, multiplicity, period);
-    for (int p = 0; p < result.pieces; ++p) {
-      bool converged = true;
-      quadrature.refine(window[p], window[p + 1], wholes[p], density, 1, value, error, converged);
-      if (!converged) ++result.unconverged_pieces;
-    }
-    nodes = quadrature.getNodes();
-    drift_evaluations = quadrature.getDriftEvaluations();
-  } else {
-    auto integrand = [&](double t, Eigen::VectorXd& v, Eigen::VectorXd& e) {
-      const PullbackIntegrand f = calcPullbackIntegrand(flow, input, t);
-      ++nodes;
-      drift_evaluations += f.drift_evaluations;
-      v.resize(2 * n);
-      v << f.pullback.value, f.flown_drift.value;
-      e.resize(2 * n);
-      e << f.pullback.error, f.flown_drift.error;
-    };
-    const int min_level =
-        std::max(1, std::min(options.tanh_sinh_min_level, options.tanh_sinh_max_level));
-    const int max_level = std::max(min_level, options.tanh_sinh_max_level);
-    // Every piece to the minimum level first: the period integral of |F| sets the tolerance.
-    std::vector<TanhSinhPiece> pieces;
-    std::vector<Eigen::VectorXd> differences;
-    Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(2 * n);
-    // The error estimate of S_k per component from d_k = |S_k - S_(k-1)| and the two
-    // differences before it: where they fall fast (rho = the larger of d_k / d_(k-1) and
-    // d_(k-1) / d_(k-2), <= 0.1) by the geometric tail bound 2 d_k rho / (1 - rho); otherwise
-    // d_k itself (the error of the coarser level). The larger of two ratios because the
-    // convergence can slow down by orders of magnitude from one level to the next when a
-    // steep region next to an end starts to be resolved (test_pullback_quadrature: errors
-    // 2e-4, 3e-10, 1e-13 at levels 1-3, ratios 1e-6 then 4e-4).
-    constexpr double kMaxRatio = 0.1;
-    constexpr double kTailSafety = 2.0;
-    auto estimateError = [&](const Eigen::VectorXd& d, const Eigen::VectorXd& d1,
-                             const Eigen::VectorXd& d2) {
-      Eigen::VectorXd e = d;
-      if (d1.size() == 0 || d2.size() == 0) return e;
-      for (Eigen::Index i = 0; i < d.size(); ++i) {
-        if (!(d1(i) > 0) || !(d2(i) > 0) || !std::isfinite(d2(i))) continue;
-        const double rho = std::max(d(i) / d1(i), d1(i) / d2(i));
-        if (rho <= kMaxRatio) e(i) = kTailSafety * d(i) * rho / (1 - rho);
-      }
-      return e;
-    };
-    // The differences of one piece's levels so far (the last three).
-    struct Differences {
-      Eigen::VectorXd d, d1, d2;
-      void push(Eigen::VectorXd next) {
-        d2 = std::move(d1);
-        d1 = std::move(d);
-        d = std::move(next);
-      }
-    };
-    // Levels up to `level`; returns the error estimate of the last.
-    auto raiseTo = [&](TanhSinhPiece& piece, int level, Differences& history) {
-      while (piece.getLevel() < level) history.push(piece.addLevel(integrand));
-      return estimateError(history.d, history.d1, history.d2);
-    };
-    std::vector<Differences> histories;
-    for (int p = 0; p < result.pieces; ++p) {
-      pieces.emplace_back(window[p], window[p + 1], n);
-      Differences history;
-      differences.push_back(raiseTo(pieces.back(), min_level, history));
-      histories.push_back(std::move(history));
-      magnitude += pieces.back().getSum().absolute;
-    }
-    const Eigen::VectorXd density =
-        calcToleranceDensity(magnitude, scale, options.relative_tolerance, multiplicity, period);
-    auto isConverged = [&](const TanhSinhPiece& piece, const Eigen::VectorXd& d) {
-      const double length = piece.getEnd() - piece.getBegin();
-      for (Eigen::Index i = 0; i < d.size(); ++i) {
-        const double tolerance = options.absolute_tolerance * length + density(i) * length +
-                                 64 * kEps * piece.getSum().absolute(i);
-        if (!(d(i) <= tolerance)) return false;
-      }
-      return true;
-    };
-    // A piece is kept when the error estimate of its last level meets its share of the
-    // tolerance; otherwise the next level, and past max_level the two halves.
-    struct Pending {
-      TanhSinhPiece piece;
-      Eigen::VectorXd difference;  // the error estimate of the current level
-      int depth;
-    };
-    struct PendingPiece {
-      Pending pending;
-      Differences history;
-    };
-    std::vector<PendingPiece> stack;
-    for (int p = result.pieces - 1; p >= 0; --p) {
-      stack.push_back({{pieces[p], differences[p], 0}, histories[p]});
-    }
-    while (!stack.empty()) {
-      PendingPiece top = std::move(stack.back());
-      stack.pop_back();
-      Pending& w = top.pending;
-      bool converged = isConverged(w.piece, w.difference);
-      while (!converged && w.piece.getLevel() < max_level) {
-        w.difference = raiseTo(w.piece, w.piece.getLevel() + 1, top.history);
-        converged = isConverged(w.piece, w.difference);
-      }
-      if (!converged && w.depth < options.max_depth) {
-        const double a = w.piece.getBegin(), b = w.piece.getEnd(), mid = 0.5 * (a + b);
-        for (double end : {b, mid}) {  // left half on top of the stack
-          PendingPiece half{
-              {TanhSinhPiece(end == b ? mid : a, end, n), Eigen::VectorXd(), w.depth + 1},
-              Differences()};
-          half.pending.difference = raiseTo(half.pending.piece, min_level, half.history);
-          stack.push_back(std::move(half));
-        }
-        continue;
-      }
-      if (!converged) ++result.unconverged_pieces;
-      value += w.piece.getSum().value;
-      error += w.difference + w.piece.getSum().error + 16 * kEps * w.piece.getSum().absolute;
-    }
-  }
-  value *= multiplicity / period;
-  error *= multiplicity / period;
+  PullbackSums sums = options.quadrature == PullbackQuadrature::GaussLegendre
+                          ? integrateGaussLegendre(flow, input, options, window, scale, n)
+                          : AdaptiveTanhSinh(flow, input, options, n).integrate(window, scale);
+  result.unconverged_pieces = sums.unconverged_pieces;
+  Eigen::VectorXd value = sums.value * (window.multiplicity / period);
+  Eigen::VectorXd error = sums.error * (window.multiplicity / period);
   result.average = makeEstimate(value.head(n), error.head(n));
   result.mean_drift_along_flow = makeEstimate(value.tail(n), error.tail(n));
   result.pullback_correction =
       makeEstimate(value.head(n) - value.tail(n), error.head(n) + error.tail(n));
-  result.quadrature_nodes = nodes;
-  result.drift_evaluations = drift_evaluations;
+  result.quadrature_nodes = sums.nodes;
+  result.drift_evaluations = sums.drift_evaluations;
   result.control_evaluations = flow.getControlEvaluations();
   result.average.field_evaluations = result.drift_evaluations + result.control_evaluations;
   return result;
