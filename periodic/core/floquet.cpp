@@ -92,7 +92,11 @@ RealLogarithm realLogarithm(const Eigen::MatrixXd& phi, double period,
   return out;
 }
 
-FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions& options) {
+namespace {
+
+/// Checks Phi, its error bound and the known neutral directions; returns |phi_error| (zero when
+/// none is given).
+Eigen::MatrixXd checkFloquetInputs(const Eigen::MatrixXd& phi, const FloquetOptions& options) {
   checkPeriod(options.period, "analyzeFloquet");
   const int n = static_cast<int>(phi.rows());
   if (phi.cols() != n || n == 0)
@@ -116,9 +120,13 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
     if (!(d.direction.norm() > 0.0))
       throw std::invalid_argument("analyzeFloquet: neutral direction '" + d.name + "' is zero");
   }
+  return error;
+}
 
-  FloquetAnalysis out;
-  out.period = options.period;
+/// The multipliers with their error bounds, by decreasing modulus (then imaginary part).
+std::vector<FloquetMultiplier> calcSortedMultipliers(const Eigen::MatrixXd& phi,
+                                                     const Eigen::MatrixXd& error, double period) {
+  const int n = static_cast<int>(phi.rows());
   linalg::EigenvalueBoundOptions bo;
   bo.safety_factor = 1.0;  // the verdict's margin_factor carries the safety
   std::vector<linalg::EigenvalueBound> bounds;
@@ -134,53 +142,77 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
     if (ma != mb) return ma > mb;
     return bounds[a].value.imag() > bounds[b].value.imag();
   });
+  std::vector<FloquetMultiplier> multipliers;
   for (int idx : order) {
     const linalg::EigenvalueBound& b = bounds[idx];
     FloquetMultiplier f;
     f.mu = b.value;
     f.modulus = std::abs(f.mu);
-    f.exponent = f.modulus > 0.0 ? floquetExponent(f.mu, options.period)
+    f.exponent = f.modulus > 0.0 ? floquetExponent(f.mu, period)
                                  : std::complex<double>(-std::numeric_limits<double>::infinity());
     f.eigenvector = b.right;
     f.condition = b.condition;
     f.error = b.error;
     f.error_kind = b.kind;
-    out.multipliers.push_back(std::move(f));
+    multipliers.push_back(std::move(f));
   }
+  return multipliers;
+}
 
-  // Known neutral directions.
-  std::vector<bool> taken(n, false);
+/// The multiplier for a known neutral direction v: among those within assignment_tolerance of
+/// 1, the one whose eigenvector is best aligned with v; if none is, the nearest to 1
+/// (`within` false).
+int assignNeutralMultiplier(const std::vector<FloquetMultiplier>& multipliers,
+                            const std::vector<bool>& taken, const Eigen::VectorXcd& v,
+                            double assignment_tolerance, double& alignment, bool& within) {
+  const int n = static_cast<int>(multipliers.size());
+  int best = -1;
+  alignment = -1.0;
+  for (int i = 0; i < n; ++i) {
+    if (taken[i]) continue;
+    if (std::abs(multipliers[i].mu - 1.0) > assignment_tolerance) continue;
+    const double a = std::abs(v.dot(multipliers[i].eigenvector));
+    if (a > alignment) {
+      alignment = a;
+      best = i;
+    }
+  }
+  within = best >= 0;
+  if (within) return best;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    if (taken[i]) continue;
+    const double dist = std::abs(multipliers[i].mu - 1.0);
+    if (dist < nearest) {
+      nearest = dist;
+      best = i;
+    }
+  }
+  if (best >= 0) alignment = std::abs(v.dot(multipliers[best].eigenvector));
+  return best;
+}
+
+void markNeutral(FloquetAnalysis& out, int i, NeutralReport r) {
+  out.multipliers[i].neutral = true;
+  out.multipliers[i].neutral_index = static_cast<int>(out.neutral.size());
+  out.neutral.push_back(std::move(r));
+}
+
+/// Each known neutral direction (a symmetry of the orbit: a free phase, a cyclic position)
+/// takes one multiplier near 1, which then leaves the verdict.
+void assignKnownNeutral(const Eigen::MatrixXd& phi, const FloquetOptions& options,
+                        std::vector<bool>& taken, FloquetAnalysis& out) {
+  const int n = static_cast<int>(phi.rows());
   for (const NeutralDirection& d : options.known_neutral) {
     const Eigen::VectorXcd v = d.direction.cast<std::complex<double>>() / d.direction.norm();
-    int best = -1;
-    double best_alignment = -1.0;
-    for (int i = 0; i < n; ++i) {
-      if (taken[i]) continue;
-      if (std::abs(out.multipliers[i].mu - 1.0) > options.assignment_tolerance) continue;
-      const double a = std::abs(v.dot(out.multipliers[i].eigenvector));
-      if (a > best_alignment) {
-        best_alignment = a;
-        best = i;
-      }
-    }
+    double alignment = -1.0;
     bool within = true;
-    if (best < 0) {
-      within = false;
-      double nearest = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < n; ++i) {
-        if (taken[i]) continue;
-        const double dist = std::abs(out.multipliers[i].mu - 1.0);
-        if (dist < nearest) {
-          nearest = dist;
-          best = i;
-        }
-      }
-      if (best < 0)
-        throw std::invalid_argument("analyzeFloquet: more neutral directions (" +
-                                    std::to_string(options.known_neutral.size()) +
-                                    ") than multipliers (" + std::to_string(n) + ")");
-      best_alignment = std::abs(v.dot(out.multipliers[best].eigenvector));
-    }
+    const int best = assignNeutralMultiplier(out.multipliers, taken, v,
+                                             options.assignment_tolerance, alignment, within);
+    if (best < 0)
+      throw std::invalid_argument("analyzeFloquet: more neutral directions (" +
+                                  std::to_string(options.known_neutral.size()) +
+                                  ") than multipliers (" + std::to_string(n) + ")");
     taken[best] = true;
     NeutralReport r;
     r.name = d.name;
@@ -190,39 +222,39 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
     r.mu = out.multipliers[best].mu;
     r.multiplier_error = std::abs(r.mu - 1.0);
     r.direction_residual = (phi * d.direction - d.direction).norm() / d.direction.norm();
-    r.alignment = best_alignment;
+    r.alignment = alignment;
     r.assigned_within_tolerance = within;
-    out.multipliers[best].neutral = true;
-    out.multipliers[best].neutral_index = static_cast<int>(out.neutral.size());
-    out.neutral.push_back(std::move(r));
+    markNeutral(out, best, std::move(r));
   }
-  if (options.detect_unlisted) {
-    for (int i = 0; i < n; ++i) {
-      if (taken[i] || std::abs(out.multipliers[i].mu - 1.0) > options.detection_tolerance) continue;
-      taken[i] = true;
-      NeutralReport r;
-      r.name = "detected " + std::to_string(i);
-      r.direction = out.multipliers[i].eigenvector.real();
-      if (!(r.direction.norm() > 0.0)) r.direction = out.multipliers[i].eigenvector.imag();
-      r.known = false;
-      r.multiplier_index = i;
-      r.mu = out.multipliers[i].mu;
-      r.multiplier_error = std::abs(r.mu - 1.0);
-      r.direction_residual = (phi * r.direction - r.direction).norm() / r.direction.norm();
-      r.alignment = 1.0;
-      out.multipliers[i].neutral = true;
-      out.multipliers[i].neutral_index = static_cast<int>(out.neutral.size());
-      out.neutral.push_back(std::move(r));
-    }
-  }
-  for (const NeutralReport& r : out.neutral)
-    out.trivial_multiplier_error = std::max(out.trivial_multiplier_error, r.multiplier_error);
+}
 
-  // Verdict over the non-neutral multipliers (sorted by modulus: the first one leads). Any one
-  // outside the unit circle by more than its band makes the orbit unstable; stable needs every
-  // one inside by more than its band; anything else is marginal.
+/// Multipliers within detection_tolerance of 1 that no known direction took: reported as
+/// detected neutral directions (their eigenvector's real part, or imaginary if that is zero).
+void detectUnlistedNeutral(const Eigen::MatrixXd& phi, const FloquetOptions& options,
+                           std::vector<bool>& taken, FloquetAnalysis& out) {
+  for (int i = 0; i < static_cast<int>(phi.rows()); ++i) {
+    if (taken[i] || std::abs(out.multipliers[i].mu - 1.0) > options.detection_tolerance) continue;
+    taken[i] = true;
+    NeutralReport r;
+    r.name = "detected " + std::to_string(i);
+    r.direction = out.multipliers[i].eigenvector.real();
+    if (!(r.direction.norm() > 0.0)) r.direction = out.multipliers[i].eigenvector.imag();
+    r.known = false;
+    r.multiplier_index = i;
+    r.mu = out.multipliers[i].mu;
+    r.multiplier_error = std::abs(r.mu - 1.0);
+    r.direction_residual = (phi * r.direction - r.direction).norm() / r.direction.norm();
+    r.alignment = 1.0;
+    markNeutral(out, i, std::move(r));
+  }
+}
+
+// Verdict over the non-neutral multipliers (sorted by modulus: the first one leads). Any one
+// outside the unit circle by more than its band makes the orbit unstable; stable needs every
+// one inside by more than its band; anything else is marginal.
+void judgeOrbitStability(const FloquetOptions& options, FloquetAnalysis& out) {
   bool all_inside = true, any_outside = false;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < static_cast<int>(out.multipliers.size()); ++i) {
     const FloquetMultiplier& f = out.multipliers[i];
     if (f.neutral) continue;
     if (out.leading_index < 0) {
@@ -240,6 +272,21 @@ FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions&
                   : all_inside ? FloquetVerdict::Stable
                                : FloquetVerdict::Marginal;
   }
+}
+
+}  // namespace
+
+FloquetAnalysis analyzeFloquet(const Eigen::MatrixXd& phi, const FloquetOptions& options) {
+  const Eigen::MatrixXd error = checkFloquetInputs(phi, options);
+  FloquetAnalysis out;
+  out.period = options.period;
+  out.multipliers = calcSortedMultipliers(phi, error, options.period);
+  std::vector<bool> taken(phi.rows(), false);
+  assignKnownNeutral(phi, options, taken, out);
+  if (options.detect_unlisted) detectUnlistedNeutral(phi, options, taken, out);
+  for (const NeutralReport& r : out.neutral)
+    out.trivial_multiplier_error = std::max(out.trivial_multiplier_error, r.multiplier_error);
+  judgeOrbitStability(options, out);
   out.logarithm = realLogarithm(phi, options.period, options.negative_axis_tolerance);
   return out;
 }
