@@ -145,19 +145,10 @@ MorphologyFigures calcMorphologyFigures(const Morphology& m) {
   return f;
 }
 
-std::string writeUrdf(const Morphology& m) {
-  const MorphologyFigures f = calcMorphologyFigures(m);  // validates
-  const auto body_inertia = m.calcBodyInertia();
-  const auto& h = m.hinge.position_m;
-  UrdfText u;
+namespace {
 
-  u.line(0, "<?xml version=\"1.0\"?>");
-  u.line(0, "<!-- flapbody model '" + commentText(m.name) +
-                "', generated from its morphology by flapbody (plugin/urdf_writer.cpp). -->");
-  u.line(0, "<!-- Do not edit by hand: edit the morphology JSON and regenerate. -->");
-  u.line(0, "<robot name=\"" + escapeAttribute(m.name) +
-                "\" xmlns:flapbody=\"" + std::string(kExtensionNamespace) + "\">");
-  u.sources(1, m, "");
+/// The figures derived from the morphology, as comments: what the file's numbers mean.
+void writeDerivedFigures(UrdfText& u, const Morphology& m, const MorphologyFigures& f) {
   u.comment(1, "Derived figures (docs/theory/MODEL.md §4; SI units; \"both\" = both wings):");
   u.comment(1, "Beta chord: lambda = " + num(f.lambda) + ", gamma = " + num(f.gamma) +
                    ", beta = B(lambda, gamma) = " + num(f.beta) + ", c_bar = S/R = " +
@@ -190,16 +181,18 @@ std::string writeUrdf(const Morphology& m) {
                    (m.stroke.amplitude_deg
                         ? " (measured amplitude_deg: " + num(*m.stroke.amplitude_deg) + ")"
                         : std::string()));
-  u.line(0, "");
+}
 
-  // Hover reference attitude (docs/MORPHOLOGY.md "Stroke plane and body angle"): at theta = 0
-  // the body long axis x_B is chi above the horizontal (a rotation of -chi about y, nose up)
-  // and the stroke plane, carried by the flap joint origins, is turned by chi + beta about y_B,
-  // so that it is beta below the horizontal at its anterior end. Both zero: no rotation at all.
+/// The body's degrees of freedom (longitudinal: planar; otherwise heave and pitch) and the body
+/// link, with the hover reference attitude (docs/MORPHOLOGY.md "Stroke plane and body angle"):
+/// at theta = 0 the body long axis x_B is chi above the horizontal (a rotation of -chi about y,
+/// nose up) and the stroke plane, carried by the flap joint origins, is turned by chi + beta
+/// about y_B, so that it is beta below the horizontal at its anterior end. Both zero: no
+/// rotation at all.
+void writeBody(UrdfText& u, const Morphology& m) {
   const double chi = m.body.angle_deg * kPi / 180.0;
   const double beta = m.stroke.stroke_plane_deg * kPi / 180.0;
   const std::string attitude_rpy = vec3(0, -chi, 0);
-  const std::string stroke_plane_rpy = vec3(0, chi + beta, 0);
   const bool tilted = m.body.angle_deg != 0.0 || m.stroke.stroke_plane_deg != 0.0;
   if (m.dofs == "longitudinal") {
     u.comment(1,
@@ -236,25 +229,32 @@ std::string writeUrdf(const Morphology& m) {
   u.sources(2, m, "body");
   {
     const double com[3] = {0, 0, 0};
+    const auto body_inertia = m.calcBodyInertia();
     const double I[6] = {body_inertia[0], body_inertia[1], body_inertia[2], 0, 0, 0};
     writeInertial(u, 2, m.body.mass_kg, com, I);
   }
   u.line(1, "</link>");
   u.line(0, "");
+}
 
-  struct Side {
-    const char* name;
-    double y_sign;
-    const char* flap_axis;
-    const char* wing_rpy;
-    const char* pitch_axis;
-  };
-  // Right wing frame: rpy = (pi, 0, 0) gives x_W = x_B, y_W = -y_B (span outward), z_W = -z_B.
-  // Its pitch axis is +y_W (= -y_B), so that positive eta raises the leading edge on both
-  // wings (x_W -> cos(eta) x_B + sin(eta) z_B at phi = 0); -y_W would lower it on the right.
-  const std::string pi_rpy = num(kPi) + " 0 0";
-  const Side sides[2] = {{"left", 1.0, "0 0 -1", "0 0 0", "0 -1 0"},
-                         {"right", -1.0, "0 0 1", pi_rpy.c_str(), "0 1 0"}};
+/// The joint axes and wing frame of one side.
+struct Side {
+  const char* name;
+  double y_sign;
+  const char* flap_axis;
+  const char* wing_rpy;
+  const char* pitch_axis;
+};
+
+/// The two wings: flap joint through the hinge, stroke link, pitch joint along the span and the
+/// wing link with the exact plate inertia.
+void writeWings(UrdfText& u, const Morphology& m, const MorphologyFigures& f,
+                const Side (&sides)[2]) {
+  const auto& h = m.hinge.position_m;
+  const double chi = m.body.angle_deg * kPi / 180.0;
+  const double beta = m.stroke.stroke_plane_deg * kPi / 180.0;
+  const std::string stroke_plane_rpy = vec3(0, chi + beta, 0);
+  const bool tilted = m.body.angle_deg != 0.0 || m.stroke.stroke_plane_deg != 0.0;
   for (const Side& side : sides) {
     const std::string s = side.name;
     u.comment(1, s + " wing: flap_" + s +
@@ -279,7 +279,10 @@ std::string writeUrdf(const Morphology& m) {
     u.line(1, "</link>");
     u.line(0, "");
   }
+}
 
+/// The flapbody extension elements: environment, stroke and one wing element per side.
+void writeExtensions(UrdfText& u, const Morphology& m, const Side (&sides)[2]) {
   u.sources(1, m, "environment");
   u.line(1, "<flapbody:environment gravity=\"" + num(m.environment.gravity) + "\" air_density=\"" +
                 num(m.environment.air_density) + "\"/>");
@@ -297,6 +300,31 @@ std::string writeUrdf(const Morphology& m) {
     if (m.aero.C_La) e += " C_La=\"" + num(*m.aero.C_La) + "\"";
     u.line(1, e + "/>");
   }
+}
+
+}  // namespace
+
+std::string writeUrdf(const Morphology& m) {
+  const MorphologyFigures f = calcMorphologyFigures(m);  // validates
+  UrdfText u;
+  u.line(0, "<?xml version=\"1.0\"?>");
+  u.line(0, "<!-- flapbody model '" + commentText(m.name) +
+                "', generated from its morphology by flapbody (plugin/urdf_writer.cpp). -->");
+  u.line(0, "<!-- Do not edit by hand: edit the morphology JSON and regenerate. -->");
+  u.line(0, "<robot name=\"" + escapeAttribute(m.name) + "\" xmlns:flapbody=\"" +
+                std::string(kExtensionNamespace) + "\">");
+  u.sources(1, m, "");
+  writeDerivedFigures(u, m, f);
+  u.line(0, "");
+  writeBody(u, m);
+  // Right wing frame: rpy = (pi, 0, 0) gives x_W = x_B, y_W = -y_B (span outward), z_W = -z_B.
+  // Its pitch axis is +y_W (= -y_B), so that positive eta raises the leading edge on both
+  // wings (x_W -> cos(eta) x_B + sin(eta) z_B at phi = 0); -y_W would lower it on the right.
+  const std::string pi_rpy = num(kPi) + " 0 0";
+  const Side sides[2] = {{"left", 1.0, "0 0 -1", "0 0 0", "0 -1 0"},
+                         {"right", -1.0, "0 0 1", pi_rpy.c_str(), "0 1 0"}};
+  writeWings(u, m, f, sides);
+  writeExtensions(u, m, sides);
   u.line(0, "</robot>");
   return u.str();
 }
