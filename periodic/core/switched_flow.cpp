@@ -91,11 +91,8 @@ double checkedG(Rk4& rk, int k, double t, const Eigen::VectorXd& x) {
   return g;
 }
 
-}  // namespace
-
-FlowResult integrateFixedStep(const SwitchedOde& ode, double t0, double t1,
-                              const Eigen::VectorXd& x0, std::vector<int> sigma0,
-                              const FixedStepOptions& options) {
+void checkFixedStepInputs(const SwitchedOde& ode, double t0, double t1, const Eigen::VectorXd& x0,
+                          const std::vector<int>& sigma0, const FixedStepOptions& options) {
   checkOde(ode);
   const int n = ode.dimension;
   const int m = ode.switches;
@@ -115,123 +112,176 @@ FlowResult integrateFixedStep(const SwitchedOde& ode, double t0, double t1,
     throw std::invalid_argument("integrateFixedStep: event_time_tolerance must be > 0");
   if (options.record_samples && options.sample_every < 1)
     throw std::invalid_argument("integrateFixedStep: sample_every must be >= 1");
+}
 
-  Rk4 rk(ode);
-  FlowResult out;
-  std::vector<int> sigma = std::move(sigma0);
-  for (int k = 0; k < m; ++k) {
-    if (sigma[k] != 1 && sigma[k] != -1)
-      throw std::invalid_argument("integrateFixedStep: sigma0[" + std::to_string(k) +
-                                  "] must be +1 or -1, got " + std::to_string(sigma[k]));
-    const double g = checkedG(rk, k, t0, x0);
-    if (sigma[k] * g < 0.0)
-      throw std::invalid_argument("integrateFixedStep: sigma0[" + std::to_string(k) +
-                                  "] = " + std::to_string(sigma[k]) + " disagrees with g_" +
-                                  std::to_string(k) + "(t0, x0) = " + numberText(g) +
-                                  " (use initialBranches)");
+/// The fixed-step RK4 flow with switches: each step is taken to its end; if a switching
+/// function changed sign, the earliest crossing of the discrete scheme is located, the flow
+/// stops there, the branch flips and the rest of the step is taken on the new branch.
+class FixedStepFlow {
+ public:
+  FixedStepFlow(const SwitchedOde& ode, const FixedStepOptions& options, double t0, double h,
+                const Eigen::VectorXd& x0, std::vector<int> sigma0)
+      : rk_(ode),
+        options_(options),
+        m_(ode.switches),
+        t0_(t0),
+        h_(h),
+        x_(x0),
+        sigma_(std::move(sigma0)),
+        gb_(m_) {}
+
+  /// Every sigma0[k] is +1 or -1 and agrees with the sign of g_k at the start.
+  void checkInitialBranches() {
+    for (int k = 0; k < m_; ++k) {
+      if (sigma_[k] != 1 && sigma_[k] != -1)
+        throw std::invalid_argument("integrateFixedStep: sigma0[" + std::to_string(k) +
+                                    "] must be +1 or -1, got " + std::to_string(sigma_[k]));
+      const double g = checkedG(rk_, k, t0_, x_);
+      if (sigma_[k] * g < 0.0)
+        throw std::invalid_argument("integrateFixedStep: sigma0[" + std::to_string(k) +
+                                    "] = " + std::to_string(sigma_[k]) + " disagrees with g_" +
+                                    std::to_string(k) + "(t0, x0) = " + numberText(g) +
+                                    " (use initialBranches)");
+    }
+    checkFinite(x_, t0_, sigma_);
   }
-  checkFinite(x0, t0, sigma);
 
-  const double h = (t1 - t0) / options.steps;
-  Eigen::VectorXd x = x0;
-  if (options.record_samples) out.samples.push_back({t0, x, sigma, false});
+  void recordSample(double t, bool event) {
+    if (options_.record_samples) out_.samples.push_back({t, x_, sigma_, event});
+  }
 
-  std::vector<double> gb(m);
-  for (int i = 0; i < options.steps; ++i) {
-    const double tb = (i + 1 == options.steps) ? t1 : t0 + (i + 1) * h;
-    double tc = (i == 0) ? t0 : t0 + i * h;
-    int events_in_step = 0;
-    auto flip = [&](int k, double t) {
-      sigma[k] = -sigma[k];
-      out.events.push_back({t, k, sigma[k]});
-      if (++events_in_step > options.max_events_per_step)
-        throw SwitchedFlowError(
-            "switched flow: more than " + std::to_string(options.max_events_per_step) +
-                " events in the step [" + numberText(t0 + i * h) + ", " + numberText(tb) +
-                "] (chatter: the flow pushes switch " + std::to_string(k) +
-                " back across its surface from both sides, a sliding motion) at t = " +
-                numberText(t),
-            t, k);
-      if (options.record_samples && options.record_event_samples)
-        out.samples.push_back({t, x, sigma, true});
-    };
+  /// Step i, from t0 + i h to tb, with the switches inside it.
+  void takeStep(int i, double tb) {
+    double tc = (i == 0) ? t0_ : t0_ + i * h_;
+    events_in_step_ = 0;
     while (true) {
       // A switch whose sign disagrees with its branch already at the sub-step start (two
       // events within the root tolerance of each other) switches there.
-      for (int k = 0; k < m; ++k) {
-        if (sigma[k] * checkedG(rk, k, tc, x) < 0.0) flip(k, tc);
+      for (int k = 0; k < m_; ++k) {
+        if (sigma_[k] * checkedG(rk_, k, tc, x_) < 0.0) flip(k, tc, i, tb);
       }
       const double hs = tb - tc;
       if (hs <= 0.0) break;
-      Eigen::VectorXd xb = rk.step(tc, x, sigma, hs);
-      checkFinite(xb, tb, sigma);
+      Eigen::VectorXd xb = rk_.step(tc, x_, sigma_, hs);
+      checkFinite(xb, tb, sigma_);
       bool crossed = false;
-      for (int k = 0; k < m; ++k) {
-        gb[k] = checkedG(rk, k, tb, xb);
-        if (sigma[k] * gb[k] < 0.0) crossed = true;
+      for (int k = 0; k < m_; ++k) {
+        gb_[k] = checkedG(rk_, k, tb, xb);
+        if (sigma_[k] * gb_[k] < 0.0) crossed = true;
       }
       if (!crossed) {
-        x = std::move(xb);
+        x_ = std::move(xb);
         break;
       }
       // Locate each crossing of the discrete scheme; the earliest wins.
       double best_s = std::numeric_limits<double>::infinity();
       int best_k = -1;
       Eigen::VectorXd best_x;
-      for (int k = 0; k < m; ++k) {
-        if (!(sigma[k] * gb[k] < 0.0)) continue;
-        const double sk = sigma[k];
-        double a = 0.0, b = hs;
-        double Ga = sk * checkedG(rk, k, tc, x);
-        double Gb = sk * gb[k];
+      for (int k = 0; k < m_; ++k) {
+        if (!(sigma_[k] * gb_[k] < 0.0)) continue;
         Eigen::VectorXd xb_k = xb;
-        int side = 0;
-        int iteration = 0;
-        const double width = options.event_time_tolerance * h;
-        while (b - a > width) {
-          if (++iteration > options.max_root_iterations)
-            throw SwitchedFlowError("switched flow: event of switch " + std::to_string(k) +
-                                        " not located within " +
-                                        std::to_string(options.max_root_iterations) +
-                                        " iterations near t = " + numberText(tc + b),
-                                    tc + b, k);
-          double c = b - Gb * (b - a) / (Gb - Ga);
-          if (!(c > a && c < b)) c = 0.5 * (a + b);
-          if (!(c > a && c < b)) break;  // bracket at the resolution of double
-          Eigen::VectorXd xc = rk.step(tc, x, sigma, c);
-          checkFinite(xc, tc + c, sigma);
-          const double Gc = sk * checkedG(rk, k, tc + c, xc);
-          if (Gc < 0.0) {
-            b = c;
-            Gb = Gc;
-            xb_k = std::move(xc);
-            if (side == -1) Ga *= 0.5;
-            side = -1;
-          } else {
-            a = c;
-            Ga = Gc;
-            if (side == +1) Gb *= 0.5;
-            side = +1;
-          }
-        }
-        if (b < best_s) {
-          best_s = b;
+        const double s = locateCrossing(k, tc, hs, xb_k);
+        if (s < best_s) {
+          best_s = s;
           best_k = k;
           best_x = std::move(xb_k);
         }
       }
-      x = std::move(best_x);
+      x_ = std::move(best_x);
       tc = (best_s >= hs) ? tb : tc + best_s;
-      flip(best_k, tc);
+      flip(best_k, tc, i, tb);
     }
-    if (options.record_samples && ((i + 1) % options.sample_every == 0 || i + 1 == options.steps))
-      out.samples.push_back({tb, x, sigma, false});
+    if (options_.record_samples &&
+        ((i + 1) % options_.sample_every == 0 || i + 1 == options_.steps))
+      recordSample(tb, false);
   }
-  out.x = std::move(x);
-  out.sigma = std::move(sigma);
-  out.evaluations = rk.evaluations;
-  out.switching_evaluations = rk.switching_evaluations;
-  return out;
+
+  FlowResult finish() {
+    out_.x = std::move(x_);
+    out_.sigma = std::move(sigma_);
+    out_.evaluations = rk_.evaluations;
+    out_.switching_evaluations = rk_.switching_evaluations;
+    return std::move(out_);
+  }
+
+ private:
+  void flip(int k, double t, int i, double tb) {
+    sigma_[k] = -sigma_[k];
+    out_.events.push_back({t, k, sigma_[k]});
+    if (++events_in_step_ > options_.max_events_per_step)
+      throw SwitchedFlowError(
+          "switched flow: more than " + std::to_string(options_.max_events_per_step) +
+              " events in the step [" + numberText(t0_ + i * h_) + ", " + numberText(tb) +
+              "] (chatter: the flow pushes switch " + std::to_string(k) +
+              " back across its surface from both sides, a sliding motion) at t = " + numberText(t),
+          t, k);
+    if (options_.record_event_samples) recordSample(t, true);
+  }
+
+  /// The crossing of switch k within the sub-step [tc, tc + hs] by the Illinois variant of
+  /// regula falsi on s -> sigma_k g_k(tc + s, RK4 step of length s), to event_time_tolerance
+  /// x h; returns the end s of the final bracket and the state there in xb_k.
+  double locateCrossing(int k, double tc, double hs, Eigen::VectorXd& xb_k) {
+    const double sk = sigma_[k];
+    double a = 0.0, b = hs;
+    double Ga = sk * checkedG(rk_, k, tc, x_);
+    double Gb = sk * gb_[k];
+    int side = 0;
+    int iteration = 0;
+    const double width = options_.event_time_tolerance * h_;
+    while (b - a > width) {
+      if (++iteration > options_.max_root_iterations)
+        throw SwitchedFlowError("switched flow: event of switch " + std::to_string(k) +
+                                    " not located within " +
+                                    std::to_string(options_.max_root_iterations) +
+                                    " iterations near t = " + numberText(tc + b),
+                                tc + b, k);
+      double c = b - Gb * (b - a) / (Gb - Ga);
+      if (!(c > a && c < b)) c = 0.5 * (a + b);
+      if (!(c > a && c < b)) break;  // bracket at the resolution of double
+      Eigen::VectorXd xc = rk_.step(tc, x_, sigma_, c);
+      checkFinite(xc, tc + c, sigma_);
+      const double Gc = sk * checkedG(rk_, k, tc + c, xc);
+      if (Gc < 0.0) {
+        b = c;
+        Gb = Gc;
+        xb_k = std::move(xc);
+        if (side == -1) Ga *= 0.5;
+        side = -1;
+      } else {
+        a = c;
+        Ga = Gc;
+        if (side == +1) Gb *= 0.5;
+        side = +1;
+      }
+    }
+    return b;
+  }
+
+  Rk4 rk_;
+  const FixedStepOptions& options_;
+  const int m_;
+  const double t0_, h_;
+  Eigen::VectorXd x_;
+  std::vector<int> sigma_;
+  std::vector<double> gb_;
+  int events_in_step_ = 0;
+  FlowResult out_;
+};
+
+}  // namespace
+
+FlowResult integrateFixedStep(const SwitchedOde& ode, double t0, double t1,
+                              const Eigen::VectorXd& x0, std::vector<int> sigma0,
+                              const FixedStepOptions& options) {
+  checkFixedStepInputs(ode, t0, t1, x0, sigma0, options);
+  const double h = (t1 - t0) / options.steps;
+  FixedStepFlow flow(ode, options, t0, h, x0, std::move(sigma0));
+  flow.checkInitialBranches();
+  flow.recordSample(t0, false);
+  for (int i = 0; i < options.steps; ++i)
+    flow.takeStep(i, (i + 1 == options.steps) ? t1 : t0 + (i + 1) * h);
+  return flow.finish();
 }
 
 std::vector<int> initialBranches(const SwitchedOde& ode, double t, const Eigen::VectorXd& x,
