@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "averaging/core/richardson_derivative.h"
@@ -274,6 +275,123 @@ FieldValue HigherOrderSeriesAveraging::calcValue(const Eigen::VectorXd& x,
   return out;
 }
 
+namespace {
+
+/// The derivatives of the (flattened) coefficients along the switching velocities, one column
+/// per velocity whose derivative is not zero: for the one-sided construction the sides of the
+/// flow, hence the coefficients, move with x there (and nowhere else). `coefficients_at`
+/// evaluates the flattened coefficients at a state; every value it returns is also kept in
+/// `flats`, for the branches the basis needs.
+struct CoefficientVariation {
+  std::vector<int> columns;
+  std::vector<Eigen::VectorXd> value, error;
+};
+
+CoefficientVariation differentiateCoefficients(
+    const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x, double relative_error,
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& coefficients_at,
+    std::vector<Eigen::VectorXd>& flats) {
+  CoefficientVariation out;
+  const int n = sys.size();
+  for (int s : sys.switch_u) {
+    const int j = sys.nq + s;
+    const double h0 = 0.1 * (sys.scale.size() == n ? sys.scale[j] : 1.0);
+    const Path path = [&](double t) {
+      Eigen::VectorXd y = x;
+      y[j] += t;
+      const Eigen::VectorXd v = coefficients_at(y);
+      flats.push_back(v);
+      return FieldValue{
+          v, Eigen::VectorXd::Constant(v.size(), relative_error * v.cwiseAbs().maxCoeff())};
+    };
+    RichardsonOptions ro;
+    ro.relative_tolerance = 1e-8;
+    ro.max_levels = 8;
+    const VectorEstimate d = calcRichardsonDerivative(path, h0, 0.0, ro);
+    if (d.value.cwiseAbs().maxCoeff() == 0) continue;
+    out.columns.push_back(j);
+    out.value.push_back(d.value);
+    out.error.push_back(d.error);
+  }
+  return out;
+}
+
+/// The Magnus condition of the one-sided F(t): on each piece between breakpoints the side's
+/// branch fields, weighted by the flow's final branches from the first start (on the hawkmoth's
+/// surface all starts agree off s = 0), in the basis chi, chi s, chi s^2 / 2 per branch.
+double calcOneSidedMagnusCondition(const SwitchedMechanicalSystem& sys,
+                                   const ExactPullbackOptions& flow_options,
+                                   const Eigen::VectorXd& x, const PeriodicInput& input, int k,
+                                   const std::vector<Eigen::MatrixXd>& jacobians) {
+  const MechanicalPullbackSystem pullback = makePullbackSystem(sys, SpeedModel::Branch, 0.0);
+  SwitchedFlow flow(pullback, x, flow_options);
+  const auto range = calcPrimitiveRange(input, flow_options.samples_per_harmonic);
+  const std::vector<double> bps = calcPrimitiveBreakpoints(
+      input, flow.calcCrossingLevels(range.first, range.second), flow_options.samples_per_harmonic);
+  const auto all = enumerateBranches(static_cast<int>(sys.switch_u.size()));
+  const auto start = flow.getStartBranches().front();
+  std::vector<Eigen::VectorXd> chi;
+  for (size_t p = 0; p + 1 < bps.size(); ++p) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(all.size());
+    const double s = input.calcZeroMeanPrimitive(0.5 * (bps[p] + bps[p + 1]));
+    for (const FlowEvaluation& f : flow.calcFlow(s, start, false))
+      w[std::find(all.begin(), all.end(), f.final_branch) - all.begin()] += f.weight;
+    chi.push_back(w);
+  }
+  TimeBasis tb;
+  tb.size = k;
+  tb.period = input.getPeriod();
+  tb.breakpoints = bps;
+  const int nb = static_cast<int>(all.size());
+  tb.evaluate = [&](double t) {
+    const size_t p = std::min<size_t>(std::upper_bound(bps.begin(), bps.end(), t) - bps.begin() - 1,
+                                      chi.size() - 1);
+    const double s = input.calcZeroMeanPrimitive(t);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * nb);
+    for (int bb = 0; bb < nb; ++bb) {
+      f[3 * bb] = chi[p][bb];
+      f[3 * bb + 1] = chi[p][bb] * s;
+      f[3 * bb + 2] = chi[p][bb] * 0.5 * s * s;
+    }
+    return f;
+  };
+  return calcMagnusCondition(tb, jacobians, sys.scale);
+}
+
+/// Lambda_k and D Lambda_k with their errors from the main and the check fit: the safety factor
+/// times their difference, the variation's error and the coefficients' quadrature error; and the
+/// totals over the orders.
+void addOrderEstimates(const std::vector<Eigen::VectorXd>& lambda_main,
+                       const std::vector<Eigen::VectorXd>& lambda_check,
+                       const std::vector<Eigen::MatrixXd>& jac_main,
+                       const std::vector<Eigen::MatrixXd>& jac_check,
+                       const std::vector<Eigen::MatrixXd>& variation_error, double sf,
+                       double relative_error, HigherOrderAnalysis& out) {
+  const Eigen::Index n = lambda_main.front().size();
+  out.total.value = Eigen::VectorXd::Zero(n);
+  out.total.error = Eigen::VectorXd::Zero(n);
+  out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);
+  out.total_jacobian.error = Eigen::MatrixXd::Zero(n, n);
+  for (size_t o = 0; o < lambda_main.size(); ++o) {
+    VectorEstimate l;
+    l.value = lambda_main[o];
+    l.error = sf * (lambda_main[o] - lambda_check[o]).cwiseAbs() +
+              relative_error * lambda_main[o].cwiseAbs();
+    MatrixEstimate a;
+    a.value = jac_main[o];
+    a.error = sf * (jac_main[o] - jac_check[o]).cwiseAbs() + variation_error[o] +
+              relative_error * jac_main[o].cwiseAbs();
+    out.total.value += l.value;
+    out.total.error += l.error;
+    out.total_jacobian.value += a.value;
+    out.total_jacobian.error += a.error;
+    out.lambda.push_back(l);
+    out.jacobian.push_back(a);
+  }
+}
+
+}  // namespace
+
 HigherOrderAnalysis HigherOrderSeriesAveraging::analyze(const Eigen::VectorXd& x,
                                                         const PeriodicInput& input, int order) {
   if (order < 1 || order > 3) throw std::invalid_argument("averaging order must be 1, 2 or 3");
@@ -285,34 +403,16 @@ HigherOrderAnalysis HigherOrderSeriesAveraging::analyze(const Eigen::VectorXd& x
   const int k = static_cast<int>(c.first.size());
   out.coefficient_error = c.relative_error;
 
-  // Coefficient derivatives along the switching velocities (one-sided only; elsewhere the
-  // sides of the flow, hence the coefficients, do not move with x).
-  std::vector<int> columns;
-  std::vector<Eigen::VectorXd> dflat, dflat_error;
   std::vector<Eigen::VectorXd> flats{flatten(c)};
+  CoefficientVariation dflat;
   if (options_.construction == SeriesConstruction::OneSided) {
-    for (int s : sys_.switch_u) {
-      const int j = sys_.nq + s;
-      const double h0 = 0.1 * (sys_.scale.size() == n ? sys_.scale[j] : 1.0);
-      const Path path = [&](double t) {
-        Eigen::VectorXd y = x;
-        y[j] += t;
-        std::vector<std::vector<int>> b;
-        const Eigen::VectorXd v = flatten(calcCoefficients(y, input, order, b));
-        flats.push_back(v);
-        return FieldValue{
-            v, Eigen::VectorXd::Constant(v.size(), c.relative_error * v.cwiseAbs().maxCoeff())};
-      };
-      RichardsonOptions ro;
-      ro.relative_tolerance = 1e-8;
-      ro.max_levels = 8;
-      const VectorEstimate d = calcRichardsonDerivative(path, h0, 0.0, ro);
-      if (d.value.cwiseAbs().maxCoeff() == 0) continue;
-      columns.push_back(j);
-      dflat.push_back(d.value);
-      dflat_error.push_back(d.error);
-    }
+    const auto coefficients_at = [&](const Eigen::VectorXd& y) {
+      std::vector<std::vector<int>> b;
+      return flatten(calcCoefficients(y, input, order, b));
+    };
+    dflat = differentiateCoefficients(sys_, x, c.relative_error, coefficients_at, flats);
   }
+  const std::vector<int>& columns = dflat.columns;
   const std::vector<std::vector<int>> needed = options_.construction == SeriesConstruction::Smoothed
                                                    ? branches
                                                    : neededBranches(branches, flats, k);
@@ -329,11 +429,11 @@ HigherOrderAnalysis HigherOrderSeriesAveraging::analyze(const Eigen::VectorXd& x
     std::map<std::pair<int, int>, JetField> brackets;
     std::vector<Eigen::MatrixXd> var(order, Eigen::MatrixXd::Zero(n, n));
     for (size_t col = 0; col < columns.size(); ++col) {
-      const AveragingCoefficients dc = unflatten(dflat[col], k, order, c.period);
+      const AveragingCoefficients dc = unflatten(dflat.value[col], k, order, c.period);
       const std::vector<Eigen::VectorXd> dv = calcVariation(b.fields, c, dc, order, brackets);
       for (int o = 0; o < order; ++o) var[o].col(columns[col]) = dv[o];
       if (check == 0) {
-        const AveragingCoefficients de = unflatten(dflat_error[col], k, order, c.period);
+        const AveragingCoefficients de = unflatten(dflat.error[col], k, order, c.period);
         const std::vector<Eigen::VectorXd> ev = calcVariation(b.fields, c, de, order, brackets);
         for (int o = 0; o < order; ++o) variation_error[o].col(columns[col]) = ev[o].cwiseAbs();
       }
@@ -344,82 +444,24 @@ HigherOrderAnalysis HigherOrderSeriesAveraging::analyze(const Eigen::VectorXd& x
       (check == 0 ? lambda_main : lambda_check)[o] = v;
       (check == 0 ? jac_main : jac_check)[o] = a;
     }
-    if (check == 0) {
-      for (const JetTerm& t : j.terms)
-        out.terms.push_back({t.name, t.order, getJetValue(t.field), getJetJacobian(t.field)});
-      for (int o = 0; o < order; ++o)
-        if (!columns.empty())
-          out.terms.push_back(
-              {"coefficient variation (sides of the flow), order " + std::to_string(o + 1), o + 1,
-               Eigen::VectorXd::Zero(n), var[o]});
-      // Magnus condition: A(t) = sum_a f_a(t) D V_a, mean over the start branches (through the
-      // coefficient basis of the first start; on the hawkmoth's surface all starts agree off
-      // s = 0).
-      std::vector<Eigen::MatrixXd> jacobians;
-      for (const auto& f : b.fields) jacobians.push_back(getJetJacobian(f));
-      if (options_.construction == SeriesConstruction::Smoothed) {
-        out.magnus_condition =
-            calcMagnusCondition(makeTruncatedPullbackBasis(input), jacobians, sys_.scale);
-      } else {
-        // The one-sided F(t): on each piece the side's branch fields.
-        const MechanicalPullbackSystem pullback = makePullbackSystem(sys_, SpeedModel::Branch, 0.0);
-        SwitchedFlow flow(pullback, x, options_.flow);
-        const auto range = calcPrimitiveRange(input, options_.flow.samples_per_harmonic);
-        const std::vector<double> bps =
-            calcPrimitiveBreakpoints(input, flow.calcCrossingLevels(range.first, range.second),
-                                     options_.flow.samples_per_harmonic);
-        const auto all = enumerateBranches(static_cast<int>(sys_.switch_u.size()));
-        const auto start = flow.getStartBranches().front();
-        std::vector<Eigen::VectorXd> chi;
-        for (size_t p = 0; p + 1 < bps.size(); ++p) {
-          Eigen::VectorXd w = Eigen::VectorXd::Zero(all.size());
-          const double s = input.calcZeroMeanPrimitive(0.5 * (bps[p] + bps[p + 1]));
-          for (const FlowEvaluation& f : flow.calcFlow(s, start, false))
-            w[std::find(all.begin(), all.end(), f.final_branch) - all.begin()] += f.weight;
-          chi.push_back(w);
-        }
-        TimeBasis tb;
-        tb.size = k;
-        tb.period = input.getPeriod();
-        tb.breakpoints = bps;
-        const int nb = static_cast<int>(all.size());
-        tb.evaluate = [&](double t) {
-          const size_t p = std::min<size_t>(
-              std::upper_bound(bps.begin(), bps.end(), t) - bps.begin() - 1, chi.size() - 1);
-          const double s = input.calcZeroMeanPrimitive(t);
-          Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * nb);
-          for (int bb = 0; bb < nb; ++bb) {
-            f[3 * bb] = chi[p][bb];
-            f[3 * bb + 1] = chi[p][bb] * s;
-            f[3 * bb + 2] = chi[p][bb] * 0.5 * s * s;
-          }
-          return f;
-        };
-        out.magnus_condition = calcMagnusCondition(tb, jacobians, sys_.scale);
-      }
-    }
+    if (check != 0) continue;
+    for (const JetTerm& t : j.terms)
+      out.terms.push_back({t.name, t.order, getJetValue(t.field), getJetJacobian(t.field)});
+    for (int o = 0; o < order; ++o)
+      if (!columns.empty())
+        out.terms.push_back(
+            {"coefficient variation (sides of the flow), order " + std::to_string(o + 1), o + 1,
+             Eigen::VectorXd::Zero(n), var[o]});
+    // Magnus condition: A(t) = sum_a f_a(t) D V_a, mean over the start branches.
+    std::vector<Eigen::MatrixXd> jacobians;
+    for (const auto& f : b.fields) jacobians.push_back(getJetJacobian(f));
+    out.magnus_condition =
+        options_.construction == SeriesConstruction::Smoothed
+            ? calcMagnusCondition(makeTruncatedPullbackBasis(input), jacobians, sys_.scale)
+            : calcOneSidedMagnusCondition(sys_, options_.flow, x, input, k, jacobians);
   }
-  out.total.value = Eigen::VectorXd::Zero(n);
-  out.total.error = Eigen::VectorXd::Zero(n);
-  out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);
-  out.total_jacobian.error = Eigen::MatrixXd::Zero(n, n);
-  const double sf = options_.safety_factor;
-  for (int o = 0; o < order; ++o) {
-    VectorEstimate l;
-    l.value = lambda_main[o];
-    l.error = sf * (lambda_main[o] - lambda_check[o]).cwiseAbs() +
-              c.relative_error * lambda_main[o].cwiseAbs();
-    MatrixEstimate a;
-    a.value = jac_main[o];
-    a.error = sf * (jac_main[o] - jac_check[o]).cwiseAbs() + variation_error[o] +
-              c.relative_error * jac_main[o].cwiseAbs();
-    out.total.value += l.value;
-    out.total.error += l.error;
-    out.total_jacobian.value += a.value;
-    out.total_jacobian.error += a.error;
-    out.lambda.push_back(l);
-    out.jacobian.push_back(a);
-  }
+  addOrderEstimates(lambda_main, lambda_check, jac_main, jac_check, variation_error,
+                    options_.safety_factor, c.relative_error, out);
   return out;
 }
 
