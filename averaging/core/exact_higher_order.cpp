@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -437,33 +438,126 @@ FieldValue ExactHigherOrderAveraging::calcValue(const Eigen::VectorXd& x,
   return out;
 }
 
+namespace {
+
+constexpr int kTerms = 4;
+const char* const kTermNames[kTerms] = {
+    "Lambda_1 = (1/T) int F (exact pullback)", "Lambda_2 = 1/(2T) int [G, F]",
+    "Lambda_3 commutator -(T/2) [Lambda_1, Lambda_2]", "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
+constexpr int kTermOrder[kTerms] = {1, 2, 3, 3};
+
+/// The stacked values of the four terms at x + t e_j, of the main or the check fit, with the
+/// quadrature error in *qe when asked for.
+using StackedValueAt =
+    std::function<Eigen::VectorXd(double t, bool check_fit, Eigen::VectorXd* qe)>;
+
+/// One Jacobian column of every term (stacked) and its error, from differences of the values:
+/// on a switching surface the mean of the one-sided derivatives (the value jumps there),
+/// elsewhere central Richardson differences.
+void differentiateColumn(const StackedValueAt& value_at, double h0, bool one_sided, double sf,
+                         const OneSidedDerivativeOptions& derivative, Eigen::VectorXd& column,
+                         Eigen::VectorXd& column_err) {
+  const Path path = [&](double t) {
+    Eigen::VectorXd qe;
+    const Eigen::VectorXd v = value_at(t, false, &qe);
+    return FieldValue{v, qe};
+  };
+  // The fit's share: the quotient of (check fit - fit) between two steps (the fit error of
+  // the values varies smoothly along each side).
+  auto fitShare = [&](double t0, double t1) {
+    const Eigen::VectorXd d0 = value_at(t0, true, nullptr) - value_at(t0, false, nullptr);
+    const Eigen::VectorXd d1 = value_at(t1, true, nullptr) - value_at(t1, false, nullptr);
+    return Eigen::VectorXd(sf * ((d0 - d1) / (t0 - t1)).cwiseAbs());
+  };
+  if (one_sided) {
+    for (int direction : {1, -1}) {
+      const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, derivative);
+      column += 0.5 * d.value;
+      column_err += 0.5 * d.error + 0.5 * fitShare(direction * h0, 0.5 * direction * h0);
+    }
+  } else {
+    RichardsonOptions ro;
+    ro.max_levels = 6;
+    ro.relative_tolerance = 1e-9;
+    const VectorEstimate d = calcRichardsonDerivative(path, h0, 0.0, ro);
+    column = d.value;
+    column_err = d.error + fitShare(h0, -h0);
+  }
+}
+
+/// The jets of the four terms at x: values and Jacobians of the main fit ([0]) and the check fit
+/// ([1]), the quadrature errors (fine - coarse) and the errors of the columns by differences.
+struct TermJets {
+  std::vector<Eigen::VectorXd> value[2];
+  std::vector<Eigen::MatrixXd> jac[2];
+  std::vector<Eigen::VectorXd> value_quadrature;
+  std::vector<Eigen::MatrixXd> jac_quadrature, column_error;
+};
+
+/// Lambda_1..Lambda_order and their Jacobians from the terms, with errors (the safety factor
+/// times main - check, quadrature, columns), the terms themselves and the totals.
+void addTermEstimates(const TermJets& t, int order, int n, double sf, HigherOrderAnalysis& out) {
+  out.total.value = Eigen::VectorXd::Zero(n);
+  out.total.error = Eigen::VectorXd::Zero(n);
+  out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);
+  out.total_jacobian.error = Eigen::MatrixXd::Zero(n, n);
+  std::vector<VectorEstimate> lambda(order);
+  std::vector<MatrixEstimate> jacobian(order);
+  for (int o = 0; o < order; ++o) {
+    lambda[o].value = Eigen::VectorXd::Zero(n);
+    lambda[o].error = Eigen::VectorXd::Zero(n);
+    jacobian[o].value = Eigen::MatrixXd::Zero(n, n);
+    jacobian[o].error = Eigen::MatrixXd::Zero(n, n);
+  }
+  double relative_quadrature = 0;
+  for (int k = 0; k < kTerms; ++k) {
+    const int o = kTermOrder[k];
+    if (o > order) continue;
+    const Eigen::VectorXd ve =
+        sf * (t.value[1][k] - t.value[0][k]).cwiseAbs() + t.value_quadrature[k];
+    const Eigen::MatrixXd je =
+        sf * (t.jac[1][k] - t.jac[0][k]).cwiseAbs() + t.jac_quadrature[k] + t.column_error[k];
+    lambda[o - 1].value += t.value[0][k];
+    lambda[o - 1].error += ve;
+    jacobian[o - 1].value += t.jac[0][k];
+    jacobian[o - 1].error += je;
+    out.terms.push_back({kTermNames[k], o, t.value[0][k], t.jac[0][k]});
+    const double scale = t.value[0][k].cwiseAbs().maxCoeff();
+    if (scale > 0)
+      relative_quadrature = std::max(relative_quadrature, t.value_quadrature[k].maxCoeff() / scale);
+  }
+  for (int o = 0; o < order; ++o) {
+    out.total.value += lambda[o].value;
+    out.total.error += lambda[o].error;
+    out.total_jacobian.value += jacobian[o].value;
+    out.total_jacobian.error += jacobian[o].error;
+  }
+  out.lambda = lambda;
+  out.jacobian = jacobian;
+  out.coefficient_error = relative_quadrature;
+}
+
+}  // namespace
+
 HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
                                                        const PeriodicInput& input, int order) {
   if (order < 1 || order > 3) throw std::invalid_argument("averaging order must be 1, 2 or 3");
   const int n = sys_.size();
-  const int terms = 4;
-  static const char* kNames[terms] = {"Lambda_1 = (1/T) int F (exact pullback)",
-                                      "Lambda_2 = 1/(2T) int [G, F]",
-                                      "Lambda_3 commutator -(T/2) [Lambda_1, Lambda_2]",
-                                      "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
-  static const int kOrder[terms] = {1, 2, 3, 3};
-
   // Jets at x (degree order + 1: Jacobians of every term), main and check fit.
-  std::vector<Eigen::VectorXd> value[2];
-  std::vector<Eigen::MatrixXd> jac[2];
-  std::vector<Eigen::VectorXd> value_quadrature(terms);
-  std::vector<Eigen::MatrixXd> jac_quadrature(terms);
+  TermJets t;
+  t.value_quadrature.resize(kTerms);
+  t.jac_quadrature.resize(kTerms);
   Eigen::VectorXd crossing_gradient;
   HigherOrderAnalysis out;
   out.order = order;
   for (int check = 0; check < 2; ++check) {
     const Averages a = calcAverages(x, input, order, order + 1, check == 1, check == 0, check == 0);
-    for (int k = 0; k < terms; ++k) {
-      value[check].push_back(getJetValue(a.fine[k]));
-      jac[check].push_back(getJetJacobian(a.fine[k]));
+    for (int k = 0; k < kTerms; ++k) {
+      t.value[check].push_back(getJetValue(a.fine[k]));
+      t.jac[check].push_back(getJetJacobian(a.fine[k]));
       if (check == 0) {
-        value_quadrature[k] = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
-        jac_quadrature[k] = (getJetJacobian(a.fine[k]) - getJetJacobian(a.coarse[k])).cwiseAbs();
+        t.value_quadrature[k] = (getJetValue(a.fine[k]) - getJetValue(a.coarse[k])).cwiseAbs();
+        t.jac_quadrature[k] = (getJetJacobian(a.fine[k]) - getJetJacobian(a.coarse[k])).cwiseAbs();
       }
     }
     if (check == 0) {
@@ -480,90 +574,24 @@ HigherOrderAnalysis ExactHigherOrderAveraging::analyze(const Eigen::VectorXd& x,
            std::find(sys_.switch_u.begin(), sys_.switch_u.end(), j - sys_.nq) !=
                sys_.switch_u.end();
   };
-  std::vector<int> columns;
+  t.column_error.assign(kTerms, Eigen::MatrixXd::Zero(n, n));
   for (int j = 0; j < n; ++j) {
-    if (isOnSurface(j) || crossing_gradient[j] * sys_.scale[j] > 1e-12) columns.push_back(j);
-  }
-  std::vector<Eigen::MatrixXd> column_error(terms, Eigen::MatrixXd::Zero(n, n));
-  const double sf = options_.safety_factor;
-  for (int j : columns) {
-    const bool one_sided = isOnSurface(j);
-    const double h0 = options_.derivative_step * sys_.scale[j];
-    auto value_at = [&](double t, bool check_fit, Eigen::VectorXd* qe) {
+    if (!isOnSurface(j) && !(crossing_gradient[j] * sys_.scale[j] > 1e-12)) continue;
+    const StackedValueAt value_at = [&](double s, bool check_fit, Eigen::VectorXd* qe) {
       Eigen::VectorXd y = x;
-      y[j] += t;
+      y[j] += s;
       return calcStackedValue(y, input, order, check_fit, qe);
     };
-    const Path path = [&](double t) {
-      Eigen::VectorXd qe;
-      const Eigen::VectorXd v = value_at(t, false, &qe);
-      return FieldValue{v, qe};
-    };
-    // The fit's share: the quotient of (check fit - fit) between two steps (the fit error of
-    // the values varies smoothly along each side).
-    auto fitShare = [&](double t0, double t1) {
-      const Eigen::VectorXd d0 = value_at(t0, true, nullptr) - value_at(t0, false, nullptr);
-      const Eigen::VectorXd d1 = value_at(t1, true, nullptr) - value_at(t1, false, nullptr);
-      return Eigen::VectorXd(sf * ((d0 - d1) / (t0 - t1)).cwiseAbs());
-    };
-    Eigen::VectorXd column = Eigen::VectorXd::Zero(terms * n), column_err = column;
-    if (one_sided) {
-      for (int direction : {1, -1}) {
-        const VectorEstimate d = calcOneSidedDerivative(path, h0, direction, options_.derivative);
-        column += 0.5 * d.value;
-        column_err += 0.5 * d.error + 0.5 * fitShare(direction * h0, 0.5 * direction * h0);
-      }
-    } else {
-      RichardsonOptions ro;
-      ro.max_levels = 6;
-      ro.relative_tolerance = 1e-9;
-      const VectorEstimate d = calcRichardsonDerivative(path, h0, 0.0, ro);
-      column = d.value;
-      column_err = d.error + fitShare(h0, -h0);
-    }
-    for (int k = 0; k < terms; ++k) {
-      for (int check = 0; check < 2; ++check) jac[check][k].col(j) = column.segment(k * n, n);
-      column_error[k].col(j) = column_err.segment(k * n, n);
-      jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
+    Eigen::VectorXd column = Eigen::VectorXd::Zero(kTerms * n), column_err = column;
+    differentiateColumn(value_at, options_.derivative_step * sys_.scale[j], isOnSurface(j),
+                        options_.safety_factor, options_.derivative, column, column_err);
+    for (int k = 0; k < kTerms; ++k) {
+      for (int check = 0; check < 2; ++check) t.jac[check][k].col(j) = column.segment(k * n, n);
+      t.column_error[k].col(j) = column_err.segment(k * n, n);
+      t.jac_quadrature[k].col(j).setZero();  // inside the differences' estimate
     }
   }
-  out.total.value = Eigen::VectorXd::Zero(n);
-  out.total.error = Eigen::VectorXd::Zero(n);
-  out.total_jacobian.value = Eigen::MatrixXd::Zero(n, n);
-  out.total_jacobian.error = Eigen::MatrixXd::Zero(n, n);
-  std::vector<VectorEstimate> lambda(order);
-  std::vector<MatrixEstimate> jacobian(order);
-  for (int o = 0; o < order; ++o) {
-    lambda[o].value = Eigen::VectorXd::Zero(n);
-    lambda[o].error = Eigen::VectorXd::Zero(n);
-    jacobian[o].value = Eigen::MatrixXd::Zero(n, n);
-    jacobian[o].error = Eigen::MatrixXd::Zero(n, n);
-  }
-  double relative_quadrature = 0;
-  for (int k = 0; k < terms; ++k) {
-    const int o = kOrder[k];
-    if (o > order) continue;
-    const Eigen::VectorXd ve = sf * (value[1][k] - value[0][k]).cwiseAbs() + value_quadrature[k];
-    const Eigen::MatrixXd je =
-        sf * (jac[1][k] - jac[0][k]).cwiseAbs() + jac_quadrature[k] + column_error[k];
-    lambda[o - 1].value += value[0][k];
-    lambda[o - 1].error += ve;
-    jacobian[o - 1].value += jac[0][k];
-    jacobian[o - 1].error += je;
-    out.terms.push_back({kNames[k], o, value[0][k], jac[0][k]});
-    const double scale = value[0][k].cwiseAbs().maxCoeff();
-    if (scale > 0)
-      relative_quadrature = std::max(relative_quadrature, value_quadrature[k].maxCoeff() / scale);
-  }
-  for (int o = 0; o < order; ++o) {
-    out.total.value += lambda[o].value;
-    out.total.error += lambda[o].error;
-    out.total_jacobian.value += jacobian[o].value;
-    out.total_jacobian.error += jacobian[o].error;
-  }
-  out.lambda = lambda;
-  out.jacobian = jacobian;
-  out.coefficient_error = relative_quadrature;
+  addTermEstimates(t, order, n, options_.safety_factor, out);
   out.branches = fits_.getBranches();
   return out;
 }
