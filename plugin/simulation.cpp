@@ -167,16 +167,97 @@ struct CycleAccumulator {
   }
 };
 
+void checkSimulationOptions(const SimulationOptions& opt) {
+  if (!(opt.cycles > 0)) throw std::invalid_argument("--cycles must be > 0");
+  if (!(opt.accuracy > 0 && opt.accuracy < 1))
+    throw std::invalid_argument("--accuracy must lie in (0, 1)");
+  if (opt.samples_per_cycle < 4) throw std::invalid_argument("samples per cycle must be >= 4");
+}
+
+/// The index in x of each wing's flap q, -1 where the flap joint is locked.
+std::vector<int> findFlapIndices(const FlapModel& model, const sb::State& state) {
+  std::vector<int> flap_x;
+  for (int w = 0; w < model.getNumWings(); ++w) {
+    const auto& mb = model.getMatter().getMobilizedBody(model.getWing(w).flap_mobilizer);
+    const int q = mb.getFirstQIndex(state);
+    const auto& fq = model.getFreeQIndices();
+    auto it = std::find(fq.begin(), fq.end(), q);
+    flap_x.push_back(it == fq.end() ? -1 : static_cast<int>(it - fq.begin()));
+  }
+  return flap_x;
+}
+
+/// Integrates to the next report time t. A chattering reversal (phi-dot held at 0) and any
+/// integrator failure become a SimulationError with the time it happened.
+void stepToReportTime(sb::TimeStepper& ts, const sb::Integrator& integ, const FlapModel& model,
+                      const sb::State& initial, const SimulationOptions& opt, double t) {
+  try {
+    ts.stepTo(t);
+    for (auto* h : model.getReversalHandlers())
+      if (h->isChattering())
+        throw SimulationError(
+            "stroke reversal chatters at t = " + formatNumber(integ.getTime()) +
+            " s: phi-dot is held at 0 (both sides of the switching surface push back to it; "
+            "the input is too weak to carry the wing through reversal, e.g. U = " +
+            formatNumber(model.getInput(initial).amplitude) + " N m)");
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw SimulationError("integrator failed at t = " + formatNumber(integ.getTime()) +
+                          " s (accuracy " + formatNumber(opt.accuracy) + "): " + e.what());
+  }
+}
+
+void checkFiniteState(const sb::State& s) {
+  const sb::Vector& y = s.getY();
+  for (int i = 0; i < y.size(); ++i)
+    if (!std::isfinite(y[i]))
+      throw SimulationError("state became non-finite at t = " + formatNumber(s.getTime()) + " s");
+}
+
+/// One wingbeat's summary: climb of the centre of mass, and per wing the flap amplitude and
+/// mean (where the flap is free) and the mean lift and flap moment over the period T.
+CycleSummary summarizeCycle(const FlapModel& model, const CycleAccumulator& acc,
+                            const std::vector<std::string>& wing_names,
+                            const std::vector<int>& flap_x, const Sample& last, double weight,
+                            double T, int cycle) {
+  CycleSummary c;
+  c.cycle = cycle;
+  c.weight = weight;
+  c.climb = last.com_height - acc.z0;
+  for (int w = 0; w < model.getNumWings(); ++w) {
+    WingCycleSummary ws;
+    ws.name = wing_names[w];
+    if (flap_x[w] >= 0) {
+      ws.amplitude = 0.5 * (acc.phi_max[w] - acc.phi_min[w]);
+      ws.mean = 0.5 * (acc.phi_max[w] + acc.phi_min[w]);
+    }
+    ws.mean_lift = acc.lift_int[w] / T;
+    ws.mean_flap_moment = acc.moment_int[w] / T;
+    c.mean_vertical_force += ws.mean_lift;
+    c.wings.push_back(ws);
+  }
+  return c;
+}
+
+/// The reversal times of every handler, sorted, and the integrator's step counts.
+void finishSimulation(const FlapModel& model, const sb::Integrator& integ, SimulationResult& res) {
+  for (auto* h : model.getReversalHandlers())
+    res.reversal_times.insert(res.reversal_times.end(), h->getFlipTimes().begin(),
+                              h->getFlipTimes().end());
+  std::sort(res.reversal_times.begin(), res.reversal_times.end());
+  res.reversals = static_cast<int>(res.reversal_times.size());
+  res.steps_taken = integ.getNumStepsTaken();
+  res.steps_attempted = integ.getNumStepsAttempted();
+}
+
 }  // namespace
 
 SimulationResult simulate(const FlapModel& model, const sb::State& initial,
                           const SimulationOptions& opt) {
   const auto& system = model.getSystem();
   const auto& desc = model.getDescription();
-  if (!(opt.cycles > 0)) throw std::invalid_argument("--cycles must be > 0");
-  if (!(opt.accuracy > 0 && opt.accuracy < 1))
-    throw std::invalid_argument("--accuracy must lie in (0, 1)");
-  if (opt.samples_per_cycle < 4) throw std::invalid_argument("samples per cycle must be >= 4");
+  checkSimulationOptions(opt);
   const double f = desc.stroke ? desc.stroke->frequency : 1.0;
   const double T = 1.0 / f;
 
@@ -184,14 +265,7 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   res.period = T;
   res.state_names = model.getStateNames();
   for (int w = 0; w < model.getNumWings(); ++w) res.wing_names.push_back(model.getWing(w).name);
-  std::vector<int> flap_x;  // index in x of each wing's flap q, -1 if locked
-  for (int w = 0; w < model.getNumWings(); ++w) {
-    const auto& mb = model.getMatter().getMobilizedBody(model.getWing(w).flap_mobilizer);
-    const int q = mb.getFirstQIndex(initial);
-    const auto& fq = model.getFreeQIndices();
-    auto it = std::find(fq.begin(), fq.end(), q);
-    flap_x.push_back(it == fq.end() ? -1 : static_cast<int>(it - fq.begin()));
-  }
+  const std::vector<int> flap_x = findFlapIndices(model, initial);
   for (auto* h : model.getReversalHandlers()) h->clearFlipTimes();
 
   sb::RungeKuttaMersonIntegrator integ(system);
@@ -213,61 +287,20 @@ SimulationResult simulate(const FlapModel& model, const sb::State& initial,
   Sample smp = makeSample(model, getRealizedState(system, integ, realized));
   if (opt.record_samples) res.samples.push_back(smp);
   acc.start(model, smp, flap_x);
-  int cycle = 0;
   for (int k = 1; k <= n_total; ++k) {
-    const double t = t0 + T * k / opt.samples_per_cycle;
-    try {
-      ts.stepTo(t);
-      for (auto* h : model.getReversalHandlers())
-        if (h->isChattering())
-          throw SimulationError(
-              "stroke reversal chatters at t = " + formatNumber(integ.getTime()) +
-              " s: phi-dot is held at 0 (both sides of the switching surface push back to it; "
-              "the input is too weak to carry the wing through reversal, e.g. U = " +
-              formatNumber(model.getInput(initial).amplitude) + " N m)");
-    } catch (const SimulationError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw SimulationError("integrator failed at t = " + formatNumber(integ.getTime()) +
-                            " s (accuracy " + formatNumber(opt.accuracy) + "): " + e.what());
-    }
+    stepToReportTime(ts, integ, model, initial, opt, t0 + T * k / opt.samples_per_cycle);
     const sb::State& s = getRealizedState(system, integ, realized);
-    const sb::Vector& y = s.getY();
-    for (int i = 0; i < y.size(); ++i)
-      if (!std::isfinite(y[i]))
-        throw SimulationError("state became non-finite at t = " + formatNumber(s.getTime()) + " s");
+    checkFiniteState(s);
     smp = makeSample(model, s);
     if (opt.record_samples) res.samples.push_back(smp);
     acc.add(smp, flap_x);
-    if (k % opt.samples_per_cycle == 0) {
-      CycleSummary c;
-      c.cycle = cycle++;
-      c.weight = weight;
-      c.climb = smp.com_height - acc.z0;
-      for (int w = 0; w < model.getNumWings(); ++w) {
-        WingCycleSummary ws;
-        ws.name = res.wing_names[w];
-        if (flap_x[w] >= 0) {
-          ws.amplitude = 0.5 * (acc.phi_max[w] - acc.phi_min[w]);
-          ws.mean = 0.5 * (acc.phi_max[w] + acc.phi_min[w]);
-        }
-        ws.mean_lift = acc.lift_int[w] / T;
-        ws.mean_flap_moment = acc.moment_int[w] / T;
-        c.mean_vertical_force += ws.mean_lift;
-        c.wings.push_back(ws);
-      }
-      res.cycles.push_back(c);
-      acc.start(model, smp, flap_x);
-      if (opt.progress) opt.progress(s.getTime(), t0 + T * opt.cycles);
-    }
+    if (k % opt.samples_per_cycle != 0) continue;
+    const int cycle = static_cast<int>(res.cycles.size());
+    res.cycles.push_back(summarizeCycle(model, acc, res.wing_names, flap_x, smp, weight, T, cycle));
+    acc.start(model, smp, flap_x);
+    if (opt.progress) opt.progress(s.getTime(), t0 + T * opt.cycles);
   }
-  for (auto* h : model.getReversalHandlers())
-    res.reversal_times.insert(res.reversal_times.end(), h->getFlipTimes().begin(),
-                              h->getFlipTimes().end());
-  std::sort(res.reversal_times.begin(), res.reversal_times.end());
-  res.reversals = static_cast<int>(res.reversal_times.size());
-  res.steps_taken = integ.getNumStepsTaken();
-  res.steps_attempted = integ.getNumStepsAttempted();
+  finishSimulation(model, integ, res);
   res.final_state = getRealizedState(system, integ, realized);
   return res;
 }
