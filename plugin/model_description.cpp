@@ -513,6 +513,81 @@ std::vector<std::string> checkLinksAndJoints(const std::string& file,
   return joint_order;
 }
 
+/// The inertial as urdfdom read it, checked: a mass that is finite and not negative, zero
+/// inertia with zero mass, and an inertia a rigid body can have.
+InertialDescription readInertial(const std::string& file, const std::string& link,
+                                 const tinyxml2::XMLElement& element, const urdf::Inertial& in) {
+  checkInertialAsRead(file, element, in);
+  InertialDescription id;
+  id.mass = in.mass;
+  id.origin = toPose(in.origin);
+  id.inertia = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
+  const std::string where = "link " + quote(link) + " <inertial>";
+  if (!std::isfinite(id.mass) || id.mass < 0)
+    throw ModelError(file, where,
+                     "mass " + formatNumber(id.mass) + " kg is negative or not finite");
+  if (id.mass == 0) {
+    for (double v : id.inertia)
+      if (v != 0)
+        throw ModelError(
+            file, where,
+            "mass 0 kg with a non-zero inertia (ixx..izz = " + formatNumber(id.inertia[0]) + " " +
+                formatNumber(id.inertia[1]) + " " + formatNumber(id.inertia[2]) +
+                "): a massless link must have zero inertia");
+  }
+  const std::string why = checkInertiaPhysical(id.inertia);
+  if (!why.empty()) throw ModelError(file, where, why);
+  return id;
+}
+
+JointType toJointType(int urdf_type, const std::string& file, const std::string& joint) {
+  switch (urdf_type) {
+    case urdf::Joint::FIXED:
+      return JointType::Fixed;
+    case urdf::Joint::REVOLUTE:
+      return JointType::Revolute;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::Continuous;
+    case urdf::Joint::PRISMATIC:
+      return JointType::Prismatic;
+    case urdf::Joint::PLANAR:
+      return JointType::Planar;
+    case urdf::Joint::FLOATING:
+      return JointType::Floating;
+    default:
+      throw ModelError(file, "joint " + quote(joint), "unsupported joint type");
+  }
+}
+
+/// One joint as urdfdom read it, its axis normalized (urdfdom does not normalize the axis and
+/// accepts zero: docs/theory/SIMBODY_ON_DEBIAN.md item 5), with its line in the file.
+JointDescription readJoint(const std::string& file, const tinyxml2::XMLElement* robot,
+                           const std::string& n, const urdf::Joint& j) {
+  JointDescription jd;
+  jd.name = n;
+  jd.parent = j.parent_link_name;
+  jd.child = j.child_link_name;
+  jd.origin = toPose(j.parent_to_joint_origin_transform);
+  jd.type = toJointType(j.type, file, n);
+  const double ax = j.axis.x, ay = j.axis.y, az = j.axis.z;
+  const double norm = std::sqrt(ax * ax + ay * ay + az * az);
+  const bool needs_axis = jd.type != JointType::Fixed && jd.type != JointType::Floating;
+  if (needs_axis) {
+    if (!(norm > 1e-12) || !std::isfinite(norm))
+      throw ModelError(file, "joint " + quote(n) + " <axis>",
+                       "axis (" + formatNumber(ax) + " " + formatNumber(ay) + " " +
+                           formatNumber(az) + ") has zero length");
+    jd.axis = {ax / norm, ay / norm, az / norm};
+  }
+  if (j.limits) {
+    jd.lower = j.limits->lower;
+    jd.upper = j.limits->upper;
+  }
+  for (const auto* je = robot->FirstChildElement("joint"); je; je = je->NextSiblingElement("joint"))
+    if (n == je->Attribute("name")) jd.line = je->GetLineNum();
+  return jd;
+}
+
 }  // namespace
 
 ModelDescription parseModelString(const std::string& xml, const std::string& file) {
@@ -544,82 +619,13 @@ ModelDescription parseModelString(const std::string& xml, const std::string& fil
     if (!link) throw ModelError(file, "link " + quote(n), kNameReadDifferently);
     LinkDescription ld;
     ld.name = n;
-    if (link->inertial) {
-      checkInertialAsRead(file, *l, *link->inertial);
-      const auto& in = *link->inertial;
-      InertialDescription id;
-      id.mass = in.mass;
-      id.origin = toPose(in.origin);
-      id.inertia = {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz};
-      const std::string where = "link " + quote(n) + " <inertial>";
-      if (!std::isfinite(id.mass) || id.mass < 0)
-        throw ModelError(file, where,
-                         "mass " + formatNumber(id.mass) + " kg is negative or not finite");
-      if (id.mass == 0) {
-        for (double v : id.inertia)
-          if (v != 0)
-            throw ModelError(
-                file, where,
-                "mass 0 kg with a non-zero inertia (ixx..izz = " + formatNumber(id.inertia[0]) +
-                    " " + formatNumber(id.inertia[1]) + " " + formatNumber(id.inertia[2]) +
-                    "): a massless link must have zero inertia");
-      }
-      const std::string why = checkInertiaPhysical(id.inertia);
-      if (!why.empty()) throw ModelError(file, where, why);
-      ld.inertial = id;
-    }
+    if (link->inertial) ld.inertial = readInertial(file, n, *l, *link->inertial);
     d.links.push_back(ld);
   }
   for (const auto& n : joint_order) {
     auto j = model->getJoint(n);
     if (!j) throw ModelError(file, "joint " + quote(n), kNameReadDifferently);
-    JointDescription jd;
-    jd.name = n;
-    jd.parent = j->parent_link_name;
-    jd.child = j->child_link_name;
-    jd.origin = toPose(j->parent_to_joint_origin_transform);
-    switch (j->type) {
-      case urdf::Joint::FIXED:
-        jd.type = JointType::Fixed;
-        break;
-      case urdf::Joint::REVOLUTE:
-        jd.type = JointType::Revolute;
-        break;
-      case urdf::Joint::CONTINUOUS:
-        jd.type = JointType::Continuous;
-        break;
-      case urdf::Joint::PRISMATIC:
-        jd.type = JointType::Prismatic;
-        break;
-      case urdf::Joint::PLANAR:
-        jd.type = JointType::Planar;
-        break;
-      case urdf::Joint::FLOATING:
-        jd.type = JointType::Floating;
-        break;
-      default:
-        throw ModelError(file, "joint " + quote(n), "unsupported joint type");
-    }
-    const double ax = j->axis.x, ay = j->axis.y, az = j->axis.z;
-    const double norm = std::sqrt(ax * ax + ay * ay + az * az);
-    const bool needs_axis = jd.type != JointType::Fixed && jd.type != JointType::Floating;
-    if (needs_axis) {
-      // urdfdom does not normalize the axis and accepts zero
-      // (docs/theory/SIMBODY_ON_DEBIAN.md item 5).
-      if (!(norm > 1e-12) || !std::isfinite(norm))
-        throw ModelError(file, "joint " + quote(n) + " <axis>",
-                         "axis (" + formatNumber(ax) + " " + formatNumber(ay) + " " +
-                             formatNumber(az) + ") has zero length");
-      jd.axis = {ax / norm, ay / norm, az / norm};
-    }
-    if (j->limits) {
-      jd.lower = j->limits->lower;
-      jd.upper = j->limits->upper;
-    }
-    for (const auto* je = robot->FirstChildElement("joint"); je;
-         je = je->NextSiblingElement("joint"))
-      if (n == je->Attribute("name")) jd.line = je->GetLineNum();
-    d.joints.push_back(jd);
+    d.joints.push_back(readJoint(file, robot, n, *j));
   }
   readExtension(robot, d);
   checkExtensionAgainstTree(d);
