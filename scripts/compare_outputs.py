@@ -7,7 +7,8 @@ orbit, floquet, convergence, a short sweep, report --quick, generate) on every u
 generate on every urdf/morphology/*.json) with an OLD and a NEW flapbody, and compares stdout,
 the exit status and every file a command writes (CSV, JSON Lines, URDF, report files) byte for
 byte. Only wall times are removed first, because they differ from run to run: the JSON keys
-"seconds" and "timings_seconds", and the "Timings" section of report.md and report.html.
+"seconds" and "timings_seconds", and the "Timings" section of report.md and report.html; of
+stderr (progress, with times) only the lines that report an error are compared.
 
 Usage:
   scripts/compare_outputs.py OLD NEW [--out DIR] [--jobs J] [--models M ...] [--only CASE ...]
@@ -55,6 +56,10 @@ def model_cases(model):
               ("orbit", ["orbit", model, "--json", "--out", "orbit.csv"]),
               ("floquet", ["floquet", model, "--json"]),
               ("convergence", ["convergence", model, "--json"]),
+              # The default factors reach 100 omega, above the frequency limit of the smaller
+              # insects (an error, the same in both builds); up to 30 omega runs on all four.
+              ("convergence_to30", ["convergence", model, "--omega-factors", "1,3,10,30",
+                                    "--json"]),
               ("sweep", ["sweep", model, "--param", "alpha_m", "--from", "30", "--to", "60",
                          "--steps", "2", "--method", "series", "--json", "--out",
                          "sweep.jsonl"]),
@@ -157,7 +162,10 @@ def normalized(path):
         text = data.decode("utf-8")
     except UnicodeDecodeError:
         return data
-    if base == "stdout" or base.endswith((".json", ".jsonl")):
+    if base == "stderr":
+        # Progress lines carry wall times; the error message of a failing command does not.
+        text = "\n".join(line for line in text.splitlines() if "error" in line) + "\n"
+    elif base == "stdout" or base.endswith((".json", ".jsonl")):
         text = normalize_json_text(text)
     elif base.endswith(".md"):
         text = drop_section(text, r"## Timings\n", r"\n## ")
@@ -174,7 +182,7 @@ def compare(old_root, new_root, cases):
         for root in (old_dir, new_dir):
             for dirpath, _, names in os.walk(root):
                 files |= {os.path.relpath(os.path.join(dirpath, n), root) for n in names}
-        for rel in sorted(files - {"stderr"}):
+        for rel in sorted(files):
             a, b = os.path.join(old_dir, rel), os.path.join(new_dir, rel)
             if not os.path.exists(a) or not os.path.exists(b):
                 print("DIFF %s/%s: only in %s" % (case, rel, "new" if os.path.exists(b)
