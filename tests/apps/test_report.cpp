@@ -467,7 +467,7 @@ TEST(test_report_BadInput, BadModelWritesNothing) {
                            flapbody::test::quoteShell(dir90),
                        "alpha90");
   EXPECT_EQ(r90.status, 1);
-  EXPECT_NE(r90.err.find("k_L > 0"), std::string::npos) << r90.err;
+  EXPECT_NE(r90.err.find("k_L = 0"), std::string::npos) << r90.err;
   EXPECT_FALSE(fs::exists(dir90 + "/report.json"));
 }
 
