@@ -5,6 +5,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/floquet_symmetric.h"
 #include "averaging/adapter/averaged_hover.h"
 #include "averaging/adapter/mirror_coordinates.h"
 #include "averaging/core/symmetric_coordinates.h"
@@ -123,6 +124,30 @@ nlohmann::json pairs(const std::vector<std::complex<double>>& v) {
   return j;
 }
 
+// A_floquet with its error, and its symmetric blocks where the mirror is verified.
+void floquetJacobianJson(nlohmann::json& j, const FloquetSymmetric& s) {
+  const periodic::RealLogarithm& log = s.jacobian.logarithm;
+  if (!log.exists) {
+    j["A_floquet"] = nullptr;
+    j["A_floquet_note"] = "no real logarithm: " + log.reason;
+    return;
+  }
+  j["A_floquet"] = toJson(log.A);
+  j["A_floquet_error"] = toJson(s.jacobian.error);
+  j["A_floquet_residual"] = log.residual;
+  if (!s.has_symmetric) {
+    j["symmetric_note"] = s.symmetric_note;
+    return;
+  }
+  const auto& d = s.symmetric;
+  j["symmetric_names"] =
+      std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
+  j["A_floquet_symmetric"] = toJson(d.symmetric_block.value);
+  j["A_floquet_symmetric_error"] = toJson(d.symmetric_block.error);
+  j["A_floquet_antisymmetric"] = toJson(d.antisymmetric_block.value);
+  j["symmetric_coupling_relative"] = d.coupling_relative;
+}
+
 }  // namespace
 
 nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit,
@@ -171,34 +196,7 @@ nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::Hove
                      {"finite_difference_error", e.monodromy.error.maxCoeff()}});
   j["step_study"] = study;
   j["integration_error"] = f.integration_error;
-  // A_floquet with an error from the two finest step counts.
-  if (a.logarithm.exists) {
-    j["A_floquet"] = toJson(a.logarithm.A);
-    Eigen::MatrixXd A_error = Eigen::MatrixXd::Zero(a.logarithm.A.rows(), a.logarithm.A.cols());
-    if (f.study.entries.size() >= 2) {
-      const auto coarse = periodic::realLogarithm(
-          f.study.entries[f.study.entries.size() - 2].monodromy.phi, orbit.period);
-      if (coarse.exists) A_error = (a.logarithm.A - coarse.A).cwiseAbs();
-    }
-    j["A_floquet_error"] = toJson(A_error);
-    j["A_floquet_residual"] = a.logarithm.residual;
-    // Symmetric coordinates where the model's mirror is verified (named by role).
-    const averaging::MirrorCoordinates mirror = averaging::findMirrorCoordinates(structure);
-    if (mirror.available) {
-      const auto d = averaging::decomposeSymmetric({a.logarithm.A, A_error}, mirror.spec);
-      j["symmetric_names"] =
-          std::vector<std::string>(d.names.begin(), d.names.begin() + d.symmetric_count);
-      j["A_floquet_symmetric"] = toJson(d.symmetric_block.value);
-      j["A_floquet_symmetric_error"] = toJson(d.symmetric_block.error);
-      j["A_floquet_antisymmetric"] = toJson(d.antisymmetric_block.value);
-      j["symmetric_coupling_relative"] = d.coupling_relative;
-    } else {
-      j["symmetric_note"] = mirror.note;
-    }
-  } else {
-    j["A_floquet"] = nullptr;
-    j["A_floquet_note"] = "no real logarithm: " + a.logarithm.reason;
-  }
+  floquetJacobianJson(j, calcFloquetSymmetric(f, orbit, structure));
   return j;
 }
 

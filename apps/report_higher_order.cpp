@@ -3,24 +3,30 @@
 #include <chrono>
 
 #include "apps/averaging_options.h"
-#include "averaging/adapter/higher_order_hover.h"
 
 namespace flapbody::app::report {
 
-nlohmann::json calcHigherOrderSection(const FlapModel& model, const std::string& path, int order,
-                                      averaging::AveragingMethod method,
-                                      const std::vector<std::string>& at, double* seconds) {
+HigherOrderSections calcHigherOrderSections(const FlapModel& model, const std::string& path,
+                                            averaging::AveragingMethod method,
+                                            const std::vector<std::string>& at,
+                                            const averaging::AveragedTrim* first_order_trim) {
   const auto t0 = std::chrono::steady_clock::now();
   averaging::HigherOrderSettings hs;
   hs.averaging.method = method;
   hs.averaging.at = at;
-  hs.order = order;
   hs.operating_point = averaging::OperatingPointChoice::Paper;
-  const averaging::HigherOrderStability h = averaging::calcHigherOrderStability(model, hs);
-  nlohmann::json j = higherOrderStabilityJson(h, path);
-  if (seconds)
-    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return j;
+  HigherOrderSections s;
+  for (const averaging::HigherOrderAtOrder& h :
+       averaging::calcHigherOrderStabilities(model, hs, {2, 3}, first_order_trim)) {
+    HigherOrderSection o;
+    o.order = h.order;
+    o.stability = h.stability;
+    o.not_available = h.not_available;
+    if (h.stability) o.json = higherOrderStabilityJson(*h.stability, path);
+    s.orders.push_back(std::move(o));
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
 }
 
 }  // namespace flapbody::app::report

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "apps/periodic_options.h"
+#include "averaging/core/symmetric_coordinates.h"
 #include "periodic/adapter/orbit_motion.h"
 
 namespace flapbody::app::report {
@@ -43,6 +44,7 @@ FloquetSection calcFloquetSection(const FlapModel& model, const std::string& pat
   const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
   s.json = orbitJson(r.orbit);
   s.json.update(floquetJson(f, r.orbit, model.getStructure()));
+  s.symmetric = calcFloquetSymmetric(f, r.orbit, model.getStructure());
   s.json["model"] = path;
   s.json["U_guess_source"] = r.U_guess_source;
   addViewer(s, model, path, r, f);
@@ -62,20 +64,20 @@ AlphaSweep calcFloquetAlphaSweep(const ModelDescription& description,
         const std::function<void(const std::string&)> quiet;
         OrbitRun r = solveOrbit(model, o, quiet);
         const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
-        const nlohmann::json j = floquetJson(f, r.orbit, model.getStructure());
-        if (!j.contains("A_floquet_symmetric"))
-          throw std::runtime_error(j.contains("A_floquet_note")
-                                       ? j["A_floquet_note"].get<std::string>()
-                                       : std::string("no A_floquet in the symmetric coordinates"));
-        const auto& A = j["A_floquet_symmetric"];
-        const auto& E = j["A_floquet_symmetric_error"];
+        const FloquetSymmetric fs = calcFloquetSymmetric(f, r.orbit, model.getStructure());
+        if (!fs.jacobian.logarithm.exists)
+          throw std::runtime_error("no real logarithm: " + fs.jacobian.logarithm.reason);
+        if (!fs.has_symmetric) throw std::runtime_error(fs.symmetric_note);
+        const auto pitch = averaging::findPaperPitchEntries(fs.symmetric);
+        if (!pitch) throw std::runtime_error("no body pitch among the symmetric coordinates");
         p.U = r.orbit.U;
-        p.A63 = A[5][2];
-        p.A63_error = E[5][2];
-        p.A66 = A[5][5];
-        p.A66_error = E[5][5];
-        for (const auto& e : j["exponents"]) p.eigenvalues_symmetric.emplace_back(e[0], e[1]);
-        p.verdict = j["verdict"].get<std::string>();
+        p.A63 = pitch->A63.value;
+        p.A63_error = pitch->A63.error;
+        p.A66 = pitch->A66.value;
+        p.A66_error = pitch->A66.error;
+        for (const auto& m : f.analysis.multipliers)
+          p.eigenvalues_symmetric.emplace_back(m.exponent.real(), m.exponent.imag());
+        p.verdict = periodic::toString(f.analysis.verdict);
       });
 }
 

@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "apps/floquet_symmetric.h"
 #include "apps/report_sweep.h"
 #include "apps/view_output.h"
 #include "plugin/flap_model.h"
@@ -23,6 +24,7 @@ namespace flapbody::app::report {
 
 struct FloquetSection {
   nlohmann::json json;
+  FloquetSymmetric symmetric;  ///< A_floquet with its error, and its symmetric blocks
   double seconds = 0;
   /// The 3-D view of the orbit and of ten periods along its leading mode (apps/view_output.h),
   /// null when the mode run failed (viewer_note says why); viewer_seconds is its share of

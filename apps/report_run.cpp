@@ -67,6 +67,19 @@ nlohmann::json multipliers(const nlohmann::json& eigenvalues, double T) {
   return m;
 }
 
+// The paper's A_63, A_66 (and A_62 where asked) of a symmetric block, found by name: they are
+// absent where the block has no body pitch.
+void pitchEntriesJson(nlohmann::json& row, const averaging::SymmetricDecomposition& d,
+                      bool with_A62) {
+  const auto p = averaging::findPaperPitchEntries(d);
+  if (!p) return;
+  row["A63"] = p->A63.value;
+  row["A63_error"] = p->A63.error;
+  row["A66"] = p->A66.value;
+  row["A66_error"] = p->A66.error;
+  if (with_A62 && p->A62) row["A62"] = p->A62->value;
+}
+
 nlohmann::json comparisonRow(const MethodAnalysis& m, const nlohmann::json& st, double T) {
   nlohmann::json r;
   r["method"] = m.name;
@@ -79,12 +92,8 @@ nlohmann::json comparisonRow(const MethodAnalysis& m, const nlohmann::json& st, 
   r["U"] = trimmed ? st["U_trim"] : st["evaluated_at"]["U"];
   r["U_relative_to_eq19"] =
       trimmed ? st["U_trim_relative_to_eq19"] : st["evaluated_at"]["U_relative_to_eq19"];
-  if (st.contains("A_symmetric")) {
-    r["A63"] = st["A_symmetric"][5][2];
-    r["A63_error"] = st["A_symmetric_error"][5][2];
-    r["A66"] = st["A_symmetric"][5][5];
-    r["A66_error"] = st["A_symmetric_error"][5][5];
-    r["A62"] = st["A_symmetric"][5][1];
+  if (m.result.has_symmetric) {
+    pitchEntriesJson(r, m.result.symmetric, true);
     r["eigenvalues_symmetric"] = st["eigenvalues_symmetric"];
     r["eigenvalue_errors_symmetric"] = st["eigenvalue_errors_symmetric"];
     r["multipliers_symmetric"] = multipliers(st["eigenvalues_symmetric"], T);
@@ -224,7 +233,9 @@ nlohmann::json higherOrderTrimJson(const nlohmann::json& h) {
 }
 
 nlohmann::json higherOrderComparisonRow(const std::string& key, const std::string& label, int order,
-                                        const nlohmann::json& h, double seconds, double T) {
+                                        const HigherOrderSection& section, double seconds,
+                                        double T) {
+  const nlohmann::json& h = section.json;
   const bool trimmed = h.value("trimmed", true);
   nlohmann::json r;
   r["method"] = key;
@@ -234,11 +245,8 @@ nlohmann::json higherOrderComparisonRow(const std::string& key, const std::strin
   r["U"] = trimmed ? h["U_trim"] : h["evaluated_at"]["U"];
   r["U_relative_to_eq19"] =
       trimmed ? h["U_trim_relative_to_eq19"] : h["evaluated_at"]["U_relative_to_eq19"];
-  if (h.contains("A_symmetric")) {
-    r["A63"] = h["A_symmetric"][5][2];
-    r["A63_error"] = h["A_symmetric_error"][5][2];
-    r["A66"] = h["A_symmetric"][5][5];
-    r["A66_error"] = h["A_symmetric_error"][5][5];
+  if (section.stability->has_symmetric) {
+    pitchEntriesJson(r, section.stability->symmetric, false);
     r["eigenvalues_symmetric"] = h["eigenvalues_symmetric"];
     r["multipliers_symmetric"] = multipliers(h["eigenvalues_symmetric"], T);
   }
@@ -249,40 +257,58 @@ nlohmann::json higherOrderComparisonRow(const std::string& key, const std::strin
   return r;
 }
 
-void addHigherOrderSection(ReportRun& r, averaging::AveragingMethod method, int order) {
+std::string higherOrderKey(averaging::AveragingMethod method, int order) {
+  return std::string(order == 2 ? "second_order" : "third_order") +
+         (method == averaging::AveragingMethod::Exact ? "_exact" : "");
+}
+
+void addHigherOrder(ReportRun& r, const std::string& method_label, const std::string& key,
+                    const HigherOrderSection& o, double seconds) {
   nlohmann::json& j = r.json();
+  const nlohmann::json& h = o.json;
+  const bool trimmed = h.value("trimmed", true);
+  if (!trimmed)  // no lift: evaluated at the first-order point, the model's amplitude
+    j["evaluated_at"][key] = h["evaluated_at"];
+  else
+    j["trim"][key] = higherOrderTrimJson(h);
+  j["stability"][key] = h;
+  r.timings[key] = seconds;
+  r.magnus[key] = h["magnus_condition"];
+  const std::string label =
+      std::string(o.order == 2 ? "second" : "third") + " order, " + method_label;
+  const nlohmann::json row = higherOrderComparisonRow(key, label, o.order, o, seconds, r.T);
+  j["comparison"]["rows"].push_back(row);
+  r.figures()["eigenvalues"].push_back(
+      eigenvalueFigureRow(key, row["label"], row["eigenvalues"], row["multipliers"]));
+}
+
+// Orders 2 and 3 of one method together, from the first-order section's trim of that method.
+void addHigherOrderSections(ReportRun& r, const MethodAnalysis& first_order,
+                            averaging::AveragingMethod method) {
   const bool exact_method = method == averaging::AveragingMethod::Exact;
-  const std::string key =
-      std::string(order == 2 ? "second_order" : "third_order") + (exact_method ? "_exact" : "");
   const std::string method_label =
       exact_method ? "exact pullback of the branch fields" : "series (one-sided)";
-  r.tell(key + " averaging (" + method_label + ")");
+  r.tell(higherOrderKey(method, 2) + " and " + higherOrderKey(method, 3) + " averaging (" +
+         method_label + ")");
   try {
-    double sec = 0;
-    const nlohmann::json h =
-        calcHigherOrderSection(r.model, r.o.model, order, method, r.o.at, &sec);
-    const bool trimmed = h.value("trimmed", true);
-    if (!trimmed)  // no lift: evaluated at the first-order point, the model's amplitude
-      j["evaluated_at"][key] = h["evaluated_at"];
-    else
-      j["trim"][key] = higherOrderTrimJson(h);
-    j["stability"][key] = h;
-    r.timings[key] = sec;
-    r.magnus[key] = h["magnus_condition"];
-    const std::string label =
-        std::string(order == 2 ? "second" : "third") + " order, " + method_label;
-    const nlohmann::json row = higherOrderComparisonRow(key, label, order, h, sec, r.T);
-    j["comparison"]["rows"].push_back(row);
-    r.figures()["eigenvalues"].push_back(
-        eigenvalueFigureRow(key, row["label"], row["eigenvalues"], row["multipliers"]));
+    const HigherOrderSections s =
+        calcHigherOrderSections(r.model, r.o.model, method, r.o.at,
+                                first_order.result.trimmed ? &first_order.result.trim : nullptr);
+    for (const HigherOrderSection& o : s.orders) {
+      const std::string key = higherOrderKey(method, o.order);
+      if (o.stability)
+        addHigherOrder(r, method_label, key, o, s.seconds);
+      else
+        r.notAvailable(key + " averaging", o.not_available);
+    }
   } catch (const std::exception& e) {
-    r.notAvailable(key + " averaging", e.what());
+    for (int order : {2, 3}) r.notAvailable(higherOrderKey(method, order) + " averaging", e.what());
   }
 }
 
-void addHigherOrderSections(ReportRun& r) {
-  for (const auto method : {averaging::AveragingMethod::Series, averaging::AveragingMethod::Exact})
-    for (int order : {2, 3}) addHigherOrderSection(r, method, order);
+void addHigherOrderSections(ReportRun& r, const OperatingPointAnalysis& op) {
+  addHigherOrderSections(r, op.get("series_one_sided"), averaging::AveragingMethod::Series);
+  addHigherOrderSections(r, op.get("exact"), averaging::AveragingMethod::Exact);
 }
 
 // ---- periodic orbit and Floquet analysis ----
@@ -309,12 +335,7 @@ nlohmann::json floquetComparisonRow(const FloquetSection& f,
   r["trimmed"] = true;
   r["U"] = fj["U"];
   r["U_relative_to_eq19"] = U_relative_to_eq19;
-  if (fj.contains("A_floquet_symmetric")) {
-    r["A63"] = fj["A_floquet_symmetric"][5][2];
-    r["A63_error"] = fj["A_floquet_symmetric_error"][5][2];
-    r["A66"] = fj["A_floquet_symmetric"][5][5];
-    r["A66_error"] = fj["A_floquet_symmetric_error"][5][5];
-  }
+  if (f.symmetric.has_symmetric) pitchEntriesJson(r, f.symmetric.symmetric, false);
   r["eigenvalues"] = fj["exponents"];
   r["multipliers"] = fj["multipliers"];
   r["verdict"] = fj["verdict"];
@@ -501,7 +522,7 @@ ReportData calcReport(const ReportOptions& o,
   const OperatingPointAnalysis op = calcOperatingPointAnalysis(r.model, o.at);
   addFirstOrderSections(r, op);
   const MethodAnalysis& exact = op.get("exact");
-  addHigherOrderSections(r);
+  addHigherOrderSections(r, op);
   addFloquetSection(r);
   r.validity = validityJson(r.model, exact, r.magnus);
   r.settings = settingsJson(o, r.description, op);

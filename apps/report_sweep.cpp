@@ -77,23 +77,24 @@ AlphaSweep calcAlphaSweep(const ModelDescription& description,
                           const averaging::AveragingSettings& settings, const std::string& method,
                           const std::vector<double>& alpha_m_deg, int jobs,
                           const std::function<void(int, int)>& progress) {
-  return runAlphaSweep(description, method, alpha_m_deg, jobs, progress,
-                       [&settings](const FlapModel& model, AlphaPoint& p) {
-                         const averaging::AveragedStability a =
-                             averaging::calcAveragedStability(model, settings);
-                         if (!a.has_symmetric) throw std::invalid_argument(a.symmetric_note);
-                         const auto& b = a.symmetric.symmetric_block;
-                         p.U = a.trim.U;
-                         p.U_eq19 = a.trim.U_eq19;
-                         p.A63 = b.value(5, 2);
-                         p.A63_error = b.error(5, 2);
-                         p.A66 = b.value(5, 5);
-                         p.A66_error = b.error(5, 5);
-                         const auto& ev = a.symmetric.symmetric_stability.eigenvalues;
-                         for (int i = 0; i < ev.size(); ++i)
-                           p.eigenvalues_symmetric.emplace_back(ev[i].real(), ev[i].imag());
-                         p.verdict = averaging::toString(a.stability.verdict);
-                       });
+  return runAlphaSweep(
+      description, method, alpha_m_deg, jobs, progress,
+      [&settings](const FlapModel& model, AlphaPoint& p) {
+        const averaging::AveragedStability a = averaging::calcAveragedStability(model, settings);
+        if (!a.has_symmetric) throw std::invalid_argument(a.symmetric_note);
+        const auto pitch = averaging::findPaperPitchEntries(a.symmetric);
+        if (!pitch) throw std::invalid_argument("no body pitch among the symmetric coordinates");
+        p.U = a.trim.U;
+        p.U_eq19 = a.trim.U_eq19;
+        p.A63 = pitch->A63.value;
+        p.A63_error = pitch->A63.error;
+        p.A66 = pitch->A66.value;
+        p.A66_error = pitch->A66.error;
+        const auto& ev = a.symmetric.symmetric_stability.eigenvalues;
+        for (int i = 0; i < ev.size(); ++i)
+          p.eigenvalues_symmetric.emplace_back(ev[i].real(), ev[i].imag());
+        p.verdict = averaging::toString(a.stability.verdict);
+      });
 }
 
 nlohmann::json toJson(const AlphaSweep& sweep) {

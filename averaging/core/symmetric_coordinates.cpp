@@ -1,5 +1,6 @@
 #include "averaging/core/symmetric_coordinates.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -194,6 +195,25 @@ std::string formatSymmetricDecomposition(const SymmetricDecomposition& d) {
       << (d.coupling_within_error ? "zero within the error of A"
                                   : "NOT zero within the error of A");
   return out.str();
+}
+
+std::optional<BlockEntry> findSymmetricEntry(const SymmetricDecomposition& d,
+                                             const std::string& row, const std::string& column) {
+  const auto begin = d.names.begin(), end = begin + d.symmetric_count;
+  const auto r = std::find(begin, end, row), c = std::find(begin, end, column);
+  if (r == end || c == end) return std::nullopt;
+  const Eigen::Index i = r - begin, k = c - begin;
+  BlockEntry e;
+  e.value = d.symmetric_block.value(i, k);
+  if (d.symmetric_block.error.size() > 0) e.error = d.symmetric_block.error(i, k);
+  return e;
+}
+
+std::optional<PaperPitchEntries> findPaperPitchEntries(const SymmetricDecomposition& d) {
+  const auto stiffness = findSymmetricEntry(d, "theta-dot", "theta");
+  const auto damping = findSymmetricEntry(d, "theta-dot", "theta-dot");
+  if (!stiffness || !damping) return std::nullopt;
+  return PaperPitchEntries{*stiffness, *damping, findSymmetricEntry(d, "theta-dot", "phi")};
 }
 
 }  // namespace flapbody::averaging

@@ -29,6 +29,7 @@
 //   d.symmetric_block.value (6 x 6, order z, phi, theta, w, phi-dot, theta-dot),
 //   d.antisymmetric_stability.neutral_modes, d.coupling_relative.
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,32 @@ struct SymmetricDecomposition {
 SymmetricDecomposition decomposeSymmetric(const MatrixEstimate& a,
                                           const SymmetricCoordinateSpec& spec,
                                           const StabilityOptions& options = {});
+
+/// One entry of a block with its error estimate.
+struct BlockEntry {
+  double value = 0;
+  double error = 0;
+};
+
+/// A_ss(row, column), the symmetric coordinates named as in d.names; nullopt where either name
+/// is not a symmetric coordinate.
+std::optional<BlockEntry> findSymmetricEntry(const SymmetricDecomposition& d,
+                                             const std::string& row, const std::string& column);
+
+/// The paper's pitch entries of A_ss (its eq. 24 and Figures 1 and 2), in its numbering of
+/// z, phi, theta, w, phi-dot, theta-dot: the pitch stiffness A_63 = d(theta-ddot)/d(theta), the
+/// pitch damping A_66 = d(theta-ddot)/d(theta-dot) and the flap coupling A_62 =
+/// d(theta-ddot)/d(phi). They are found by the symbols of the pitch and flap coordinates, so
+/// they are the same entries wherever these stand in the block (a surge ahead of them shifts
+/// every index).
+struct PaperPitchEntries {
+  BlockEntry A63;
+  BlockEntry A66;
+  std::optional<BlockEntry> A62;  ///< without a symmetric flap phi: none
+};
+
+/// nullopt where theta or theta-dot is not a symmetric coordinate (no body pitch).
+std::optional<PaperPitchEntries> findPaperPitchEntries(const SymmetricDecomposition& d);
 
 /// Multi-line report of the blocks, their eigenvalues and the coupling check.
 std::string formatSymmetricDecomposition(const SymmetricDecomposition& d);

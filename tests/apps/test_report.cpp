@@ -18,11 +18,13 @@
 #include <vector>
 
 #include "../support/cli.h"
+#include "../support/symmetric_json.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using flapbody::test::symmetricEntry;
 
 const std::string kSourceDir = FLAPBODY_SOURCE_DIR;
 const std::string kExe = FLAPBODY_EXE;
@@ -249,8 +251,10 @@ void checkNumbersEqualThoseOfTheCommands(const QuickReport& q) {
     // The comparison row: A_63, A_66 from the same Jacobian, multipliers exp(lambda T).
     for (const auto& row : q.report["comparison"]["rows"]) {
       if (row["method"] != name) continue;
-      expectSameNumber(row["A63"], sj["A_symmetric"][5][2], name + " A63");
-      expectSameNumber(row["A66"], sj["A_symmetric"][5][5], name + " A66");
+      expectSameNumber(row["A63"], symmetricEntry(sj, "A_symmetric", "theta-dot", "theta"),
+                       name + " A63");
+      expectSameNumber(row["A66"], symmetricEntry(sj, "A_symmetric", "theta-dot", "theta-dot"),
+                       name + " A66");
       const double T = q.report["comparison"]["period"];
       for (size_t i = 0; i < sj["eigenvalues"].size(); ++i) {
         const std::complex<double> mu =
@@ -307,6 +311,7 @@ void checkSweepAtTheModelsAlphaEqualsTheOperatingPoint(const QuickReport& q) {
     json st = floquet ? json() : q.report["stability"]["first_order"][name];
     if (floquet) {
       st["A_symmetric"] = q.report["floquet"]["A_floquet_symmetric"];
+      st["symmetric_names"] = q.report["floquet"]["symmetric_names"];
       st["U_trim"] = q.report["floquet"]["U"];
     }
     bool found = false;
@@ -314,8 +319,10 @@ void checkSweepAtTheModelsAlphaEqualsTheOperatingPoint(const QuickReport& q) {
       if (std::abs(p["alpha_m_deg"].get<double>() - 30.0) > 1e-9) continue;
       found = true;
       ASSERT_TRUE(p["ok"].get<bool>()) << p.dump();
-      expectSameNumber(p["A63"], st["A_symmetric"][5][2], std::string(name) + " A63 at 30 deg");
-      expectSameNumber(p["A66"], st["A_symmetric"][5][5], std::string(name) + " A66 at 30 deg");
+      expectSameNumber(p["A63"], symmetricEntry(st, "A_symmetric", "theta-dot", "theta"),
+                       std::string(name) + " A63 at 30 deg");
+      expectSameNumber(p["A66"], symmetricEntry(st, "A_symmetric", "theta-dot", "theta-dot"),
+                       std::string(name) + " A66 at 30 deg");
       expectSameNumber(p["U_trim"], st["U_trim"], std::string(name) + " U at 30 deg");
     }
     EXPECT_TRUE(found) << name;

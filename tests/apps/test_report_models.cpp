@@ -2,7 +2,9 @@
 // report (reduced resolution, no alpha_m sweeps, no figures: tests/apps/test_report.cpp covers
 // those on the hawkmoth) exits 0, its JSON parses, its first-order series trim equals
 // `flapbody trim --method series` on the same model, its Floquet multipliers are finite, and
-// every section it could not compute names its reason.
+// every section it could not compute names its reason. The comparison table's A_63 and A_66
+// are the entries (theta-dot, theta) and (theta-dot, theta-dot) of `flapbody stability`'s
+// symmetric block, found by name (a surge shifts every index of the longitudinal models).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <string>
 
 #include "../support/cli.h"
+#include "../support/symmetric_json.h"
 
 namespace {
 
@@ -47,6 +50,22 @@ void checkReport(const std::string& name) {
   const double U_report = j["trim"]["first_order"]["series_one_sided"]["U_trim"].get<double>();
   EXPECT_NEAR(U_report, U_cmd, kSameComputationTol * U_cmd);
   EXPECT_GT(j["trim"]["eq19"]["U_trim"].get<double>(), 0);
+
+  const RunResult st = flapbody::test::runCommand(
+      kExe, "stability " + quoteShell(model) + " --json", dir + "_stability", kRunTimeoutSeconds);
+  ASSERT_EQ(st.status, 0) << st.err;
+  const nlohmann::json sj = nlohmann::json::parse(st.out);
+  bool compared = false;
+  for (const auto& row : j["comparison"]["rows"]) {
+    if (row["method"] != "exact") continue;
+    using flapbody::test::symmetricEntry;
+    const double A63 = symmetricEntry(sj, "A_symmetric", "theta-dot", "theta").get<double>();
+    const double A66 = symmetricEntry(sj, "A_symmetric", "theta-dot", "theta-dot").get<double>();
+    EXPECT_NEAR(row["A63"].get<double>(), A63, kSameComputationTol * std::abs(A63)) << name;
+    EXPECT_NEAR(row["A66"].get<double>(), A66, kSameComputationTol * std::abs(A66)) << name;
+    compared = true;
+  }
+  EXPECT_TRUE(compared) << name << ": no first-order exact row";
 
   ASSERT_TRUE(j["floquet"].contains("multipliers"));
   ASSERT_FALSE(j["floquet"]["multipliers"].empty());
