@@ -78,6 +78,174 @@ double monomial(const Eigen::VectorXd& xi, const std::vector<int>& m) {
   return v;
 }
 
+// The positions the fields depend on: those whose moves by +-box change some value of the
+// centre's sample. Their two samples (+box, then -box) are kept for the fit.
+struct RelevantPositions {
+  std::vector<int> positions;
+  std::vector<Sample> axis_samples;
+};
+
+RelevantPositions findRelevantPositions(const SwitchedMechanicalSystem& sys,
+                                        const std::vector<int>& sigma, const Eigen::VectorXd& q0,
+                                        const Eigen::VectorXd& u0, const Eigen::VectorXd& hu,
+                                        const Eigen::VectorXd& box, const Sample& centre,
+                                        double tolerance, long& evaluations) {
+  RelevantPositions out;
+  for (int k = 0; k < sys.nq; ++k) {
+    Eigen::VectorXd qp = q0, qm = q0;
+    qp[k] += box[k];
+    qm[k] -= box[k];
+    Sample sp = takeSample(sys, sigma, qp, u0, hu, evaluations);
+    Sample sm = takeSample(sys, sigma, qm, u0, hu, evaluations);
+    const double size = std::max(
+        {centre.drift.cwiseAbs().maxCoeff(), centre.control.cwiseAbs().maxCoeff(), 1e-300});
+    // Against the centre, not +r against -r: a field even in q_k (cos q_k) changes too.
+    const double change = std::max({(sp.drift - centre.drift).cwiseAbs().maxCoeff(),
+                                    (sm.drift - centre.drift).cwiseAbs().maxCoeff(),
+                                    (sp.control - centre.control).cwiseAbs().maxCoeff(),
+                                    (sm.control - centre.control).cwiseAbs().maxCoeff()});
+    if (change > tolerance * size) {
+      out.positions.push_back(k);
+      out.axis_samples.push_back(sp);
+      out.axis_samples.push_back(sm);
+    }
+  }
+  return out;
+}
+
+// The q-monomials of the fit in d relevant positions (graded order, so that those of the check
+// fit are the first check_count).
+struct FitMonomials {
+  std::vector<std::vector<int>> exponents{{}};
+  int check_count = 1;
+};
+
+FitMonomials makeFitMonomials(int d, const BranchJetModelOptions& options) {
+  FitMonomials out;
+  if (d == 0) return out;
+  const JetSpace qspace(d, options.fit_degree);
+  out.exponents.clear();
+  out.check_count = 0;
+  for (int i = 0; i < qspace.getMonomialCount(); ++i) {
+    out.exponents.push_back(qspace.getExponents(i));
+    int deg = 0;
+    for (int e : out.exponents.back()) deg += e;
+    if (deg <= options.check_degree) ++out.check_count;
+  }
+  return out;
+}
+
+// Samples in scaled coordinates xi in [-1, 1]^d (q = q0 + box xi along the relevant positions):
+// the centre, the axis points, then Chebyshev-random points up to oversampling x count + 1.
+struct FitSamples {
+  std::vector<Eigen::VectorXd> xis;
+  std::vector<Sample> samples;
+};
+
+FitSamples drawFitSamples(const SwitchedMechanicalSystem& sys, const std::vector<int>& sigma,
+                          const Eigen::VectorXd& q0, const Eigen::VectorXd& u0,
+                          const Eigen::VectorXd& hu, const Eigen::VectorXd& box,
+                          const Sample& centre, const RelevantPositions& relevant, int count,
+                          const BranchJetModelOptions& options, long& evaluations) {
+  const int d = static_cast<int>(relevant.positions.size());
+  FitSamples out;
+  out.xis.push_back(Eigen::VectorXd::Zero(d));
+  out.samples.push_back(centre);
+  for (size_t a = 0; a < relevant.axis_samples.size(); ++a) {
+    Eigen::VectorXd xi = Eigen::VectorXd::Zero(d);
+    xi[a / 2] = (a % 2 == 0) ? 1.0 : -1.0;
+    out.xis.push_back(xi);
+    out.samples.push_back(relevant.axis_samples[a]);
+  }
+  if (d == 0) return out;
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const int wanted = static_cast<int>(std::ceil(options.oversampling * count)) + 1;
+  while (static_cast<int>(out.xis.size()) < wanted) {
+    Eigen::VectorXd xi(d);
+    for (int k = 0; k < d; ++k) xi[k] = std::cos(kPi * uniform(rng));
+    Eigen::VectorXd q = q0;
+    for (int k = 0; k < d; ++k) q[relevant.positions[k]] += box[relevant.positions[k]] * xi[k];
+    out.xis.push_back(xi);
+    out.samples.push_back(takeSample(sys, sigma, q, u0, hu, evaluations));
+  }
+  return out;
+}
+
+// The least-squares problem: the monomials at the samples, the samples' rows, and the factors
+// that turn a coefficient of xi^m into one of dq^m (1 / prod (box_k)^m_k).
+struct LeastSquares {
+  Eigen::MatrixXd vander, drift, control;
+  Eigen::VectorXd unscale;
+};
+
+LeastSquares makeLeastSquares(const FitSamples& s, const std::vector<std::vector<int>>& monomials,
+                              const Eigen::VectorXd& box, const std::vector<int>& relevant) {
+  const int rows = static_cast<int>(s.xis.size());
+  const int count = static_cast<int>(monomials.size());
+  const int d = static_cast<int>(relevant.size());
+  LeastSquares ls;
+  ls.vander.resize(rows, count);
+  ls.drift.resize(rows, s.samples[0].drift.size());
+  ls.control.resize(rows, s.samples[0].control.size());
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < count; ++c) ls.vander(r, c) = monomial(s.xis[r], monomials[c]);
+    ls.drift.row(r) = s.samples[r].drift.transpose();
+    ls.control.row(r) = s.samples[r].control.transpose();
+  }
+  ls.unscale.resize(count);
+  for (int c = 0; c < count; ++c) {
+    double f = 1;
+    for (int k = 0; k < d; ++k) f *= std::pow(box[relevant[k]], monomials[c][k]);
+    ls.unscale[c] = 1 / f;
+  }
+  return ls;
+}
+
+// The fit on the first `cols` monomials, in dq; *residual (when given): the relative
+// least-squares residual, the larger of drift and control.
+void solveFit(const LeastSquares& ls, int cols, Eigen::MatrixXd& drift_out,
+              Eigen::MatrixXd& control_out, double* residual) {
+  const Eigen::MatrixXd v = ls.vander.leftCols(cols);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(v);
+  drift_out = qr.solve(ls.drift);
+  control_out = qr.solve(ls.control);
+  if (residual) {
+    const double rd = (v * drift_out - ls.drift).norm() / std::max(ls.drift.norm(), 1e-300);
+    const double rc = (v * control_out - ls.control).norm() / std::max(ls.control.norm(), 1e-300);
+    *residual = std::max(rd, rc);
+  }
+  drift_out = ls.unscale.head(cols).asDiagonal() * drift_out;
+  control_out = ls.unscale.head(cols).asDiagonal() * control_out;
+}
+
+// Z at u0 + hu/2 (all velocities) against the quadratic from the centre's samples (not the fit:
+// exact for a branch field), and Y against its value at u0; relative to the largest |Z|, |Y|.
+double calcQuadraticDeviation(const SwitchedMechanicalSystem& sys, const std::vector<int>& sigma,
+                              const Eigen::VectorXd& q0, const Eigen::VectorXd& u0,
+                              const Eigen::VectorXd& hu, const Sample& centre, long& evaluations) {
+  const int nu = sys.nu, n = sys.nq + sys.nu;
+  const Eigen::VectorXd du = 0.5 * hu;
+  Eigen::VectorXd x(n);
+  x << q0, u0 + du;
+  evaluations += 2;
+  const Eigen::VectorXd z = sys.evaluate(x, sigma, 0.0, SpeedModel::Branch);
+  const Eigen::VectorXd y = sys.evaluate(x, sigma, 1.0, SpeedModel::Branch) - z;
+  const int p = 1 + nu + nu * (nu + 1) / 2;
+  double dev = 0;
+  const double zsize = std::max(z.cwiseAbs().maxCoeff(), 1e-300);
+  for (int i = 0; i < n; ++i) {
+    double v = centre.drift[i * p] + centre.drift.segment(i * p + 1, nu).dot(du);
+    int col = i * p + 1 + nu;
+    for (int j = 0; j < nu; ++j)
+      for (int k = j; k < nu; ++k, ++col)
+        v += (j == k ? 0.5 : 1.0) * centre.drift[col] * du[j] * du[k];
+    dev = std::max(dev, std::abs(v - z[i]) / zsize);
+  }
+  const double ysize = std::max(y.cwiseAbs().maxCoeff(), 1e-300);
+  return std::max(dev, (y - centre.control).cwiseAbs().maxCoeff() / ysize);
+}
+
 }  // namespace
 
 BranchJetModel BranchJetModel::fit(const SwitchedMechanicalSystem& sys,
@@ -101,123 +269,18 @@ BranchJetModel BranchJetModel::fit(const SwitchedMechanicalSystem& sys,
   const Eigen::VectorXd box = options.radius * m.scale_.head(nq);
 
   const Sample centre = takeSample(sys, sigma, q0, u0, hu, m.evaluations_);
-  // Relevant positions: those whose +-radius moves change some value.
-  std::vector<std::pair<Eigen::VectorXd, Sample>> axis_samples;
-  for (int k = 0; k < nq; ++k) {
-    Eigen::VectorXd qp = q0, qm = q0;
-    qp[k] += box[k];
-    qm[k] -= box[k];
-    Sample sp = takeSample(sys, sigma, qp, u0, hu, m.evaluations_);
-    Sample sm = takeSample(sys, sigma, qm, u0, hu, m.evaluations_);
-    const double size = std::max(
-        {centre.drift.cwiseAbs().maxCoeff(), centre.control.cwiseAbs().maxCoeff(), 1e-300});
-    // Against the centre, not +r against -r: a field even in q_k (cos q_k) changes too.
-    const double change = std::max({(sp.drift - centre.drift).cwiseAbs().maxCoeff(),
-                                    (sm.drift - centre.drift).cwiseAbs().maxCoeff(),
-                                    (sp.control - centre.control).cwiseAbs().maxCoeff(),
-                                    (sm.control - centre.control).cwiseAbs().maxCoeff()});
-    if (change > options.irrelevance_tolerance * size) {
-      m.relevant_.push_back(k);
-      axis_samples.push_back({qp, sp});
-      axis_samples.push_back({qm, sm});
-    }
-  }
-  const int d = static_cast<int>(m.relevant_.size());
-  std::vector<std::vector<int>> monomials{{}};
-  int check_count = 1;
-  if (d > 0) {
-    const JetSpace qspace(d, options.fit_degree);
-    monomials.clear();
-    check_count = 0;
-    for (int i = 0; i < qspace.getMonomialCount(); ++i) {
-      monomials.push_back(qspace.getExponents(i));
-      int deg = 0;
-      for (int e : monomials.back()) deg += e;
-      if (deg <= options.check_degree) ++check_count;
-    }
-  }
-  m.monomials_ = monomials;
-  const int count = static_cast<int>(monomials.size());
-
-  // Samples in scaled coordinates xi in [-1, 1]^d: centre, axis points, Chebyshev-random.
-  std::vector<Eigen::VectorXd> xis;
-  std::vector<Sample> samples;
-  xis.push_back(Eigen::VectorXd::Zero(d));
-  samples.push_back(centre);
-  for (size_t a = 0; a < axis_samples.size(); ++a) {
-    Eigen::VectorXd xi = Eigen::VectorXd::Zero(d);
-    xi[a / 2] = (a % 2 == 0) ? 1.0 : -1.0;
-    xis.push_back(xi);
-    samples.push_back(axis_samples[a].second);
-  }
-  if (d > 0) {
-    std::mt19937 rng(options.seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    const int wanted = static_cast<int>(std::ceil(options.oversampling * count)) + 1;
-    while (static_cast<int>(xis.size()) < wanted) {
-      Eigen::VectorXd xi(d);
-      for (int k = 0; k < d; ++k) xi[k] = std::cos(kPi * uniform(rng));
-      Eigen::VectorXd q = q0;
-      for (int k = 0; k < d; ++k) q[m.relevant_[k]] += box[m.relevant_[k]] * xi[k];
-      xis.push_back(xi);
-      samples.push_back(takeSample(sys, sigma, q, u0, hu, m.evaluations_));
-    }
-  }
-  const int rows = static_cast<int>(xis.size());
-  Eigen::MatrixXd vander(rows, count), drift(rows, centre.drift.size()),
-      control(rows, centre.control.size());
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < count; ++c) vander(r, c) = monomial(xis[r], monomials[c]);
-    drift.row(r) = samples[r].drift.transpose();
-    control.row(r) = samples[r].control.transpose();
-  }
-  // Unscale: coefficient of xi^m -> of dq^m, divided by prod (box_k)^m_k.
-  Eigen::VectorXd unscale(count);
-  for (int c = 0; c < count; ++c) {
-    double f = 1;
-    for (int k = 0; k < d; ++k) f *= std::pow(box[m.relevant_[k]], monomials[c][k]);
-    unscale[c] = 1 / f;
-  }
-  auto solve = [&](int cols, Eigen::MatrixXd& drift_out, Eigen::MatrixXd& control_out) {
-    const Eigen::MatrixXd v = vander.leftCols(cols);
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(v);
-    drift_out = qr.solve(drift);
-    control_out = qr.solve(control);
-    if (cols == count) {
-      const double rd = (v * drift_out - drift).norm() / std::max(drift.norm(), 1e-300);
-      const double rc = (v * control_out - control).norm() / std::max(control.norm(), 1e-300);
-      m.fit_residual_ = std::max(rd, rc);
-    }
-    drift_out = unscale.head(cols).asDiagonal() * drift_out;
-    control_out = unscale.head(cols).asDiagonal() * control_out;
-  };
-  solve(count, m.drift_fit_, m.control_fit_);
-  solve(check_count, m.drift_check_, m.control_check_);
-
-  // Quadratic check at the centre: Z at u0 + hu/2 (all velocities) against the quadratic.
-  {
-    const Eigen::VectorXd du = 0.5 * hu;
-    Eigen::VectorXd x(n);
-    x << q0, u0 + du;
-    m.evaluations_ += 2;
-    const Eigen::VectorXd z = sys.evaluate(x, sigma, 0.0, SpeedModel::Branch);
-    const Eigen::VectorXd y = sys.evaluate(x, sigma, 1.0, SpeedModel::Branch) - z;
-    // The quadratic from the centre's samples (not the fit): exact for a branch field.
-    const int p = 1 + nu + nu * (nu + 1) / 2;
-    double dev = 0;
-    const double zsize = std::max(z.cwiseAbs().maxCoeff(), 1e-300);
-    for (int i = 0; i < n; ++i) {
-      double v = centre.drift[i * p] + centre.drift.segment(i * p + 1, nu).dot(du);
-      int col = i * p + 1 + nu;
-      for (int j = 0; j < nu; ++j)
-        for (int k = j; k < nu; ++k, ++col)
-          v += (j == k ? 0.5 : 1.0) * centre.drift[col] * du[j] * du[k];
-      dev = std::max(dev, std::abs(v - z[i]) / zsize);
-    }
-    const double ysize = std::max(y.cwiseAbs().maxCoeff(), 1e-300);
-    dev = std::max(dev, (y - centre.control).cwiseAbs().maxCoeff() / ysize);
-    m.quadratic_deviation_ = dev;
-  }
+  const RelevantPositions relevant = findRelevantPositions(
+      sys, sigma, q0, u0, hu, box, centre, options.irrelevance_tolerance, m.evaluations_);
+  m.relevant_ = relevant.positions;
+  const FitMonomials monomials = makeFitMonomials(static_cast<int>(m.relevant_.size()), options);
+  m.monomials_ = monomials.exponents;
+  const int count = static_cast<int>(m.monomials_.size());
+  const FitSamples samples =
+      drawFitSamples(sys, sigma, q0, u0, hu, box, centre, relevant, count, options, m.evaluations_);
+  const LeastSquares ls = makeLeastSquares(samples, m.monomials_, box, m.relevant_);
+  solveFit(ls, count, m.drift_fit_, m.control_fit_, &m.fit_residual_);
+  solveFit(ls, monomials.check_count, m.drift_check_, m.control_check_, nullptr);
+  m.quadratic_deviation_ = calcQuadraticDeviation(sys, sigma, q0, u0, hu, centre, m.evaluations_);
   return m;
 }
 
