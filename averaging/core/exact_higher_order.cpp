@@ -181,56 +181,66 @@ void addProductFast(Jet& a, double s, const Jet& f, const Jet& g, int max_degree
   a.addProduct(s, f, g, max_degree);
 }
 
-}  // namespace
-
-JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluation& flow,
-                                                double s) {
-  const JetSpace& space = w.space;
-  const int nq = sys_.nq, nu = sys_.nu, n = sys_.size();
-  const int D = space.getDegree();
-  ++pullback_evaluations_;
-  // Branches of the segments: sigma^0 = start, sigma^(j+1) = sigma^j with switch k_j flipped.
+// Branches of the segments: sigma^0 = start, sigma^(j+1) = sigma^j with switch k_j flipped.
+std::vector<std::vector<int>> makeSegmentBranches(const FlowEvaluation& flow) {
   std::vector<std::vector<int>> sigma{flow.start_branch};
   for (int k : flow.crossing_k) {
     std::vector<int> next = sigma.back();
     next[k] = -next[k];
     sigma.push_back(next);
   }
+  return sigma;
+}
+
+using SegmentControls = std::vector<const std::vector<Jet>*>;  // b^j of every segment j
+
+// The crossing instants s_j(x) = -(u_k + sum_(i<j) s_i (b^i_k - b^(i+1)_k)) / b^j_k as jets; the
+// largest |d s_j / d x_v| met goes into crossing_gradient.
+std::vector<Jet> calcCrossingJets(const std::vector<Jet>& u, const SegmentControls& B,
+                                  const FlowEvaluation& flow, const std::vector<int>& switch_u,
+                                  Eigen::VectorXd& crossing_gradient) {
   const int J = static_cast<int>(flow.crossing_k.size());
-  std::vector<const std::vector<Jet>*> B;
-  for (const auto& sg : sigma)
-    B.push_back(&getQuadraticJets(sg, w.degree, w.check, w.x.head(nq)).b);
+  const int n = static_cast<int>(crossing_gradient.size());
   std::vector<Jet> sj;
   for (int j = 0; j < J; ++j) {
-    const int k = sys_.switch_u[flow.crossing_k[j]];
-    Jet num = w.u[k];
+    const int k = switch_u[flow.crossing_k[j]];
+    Jet num = u[k];
     for (int i = 0; i < j; ++i) num.addProduct(1.0, sj[i], (*B[i])[k] - (*B[i + 1])[k]);
     sj.push_back(-(num * reciprocal((*B[j])[k])));
     const Eigen::VectorXd g = sj.back().getGradient();
     for (int v = 0; v < n; ++v)
-      w.crossing_gradient[v] = std::max(w.crossing_gradient[v], std::abs(g[v]));
+      crossing_gradient[v] = std::max(crossing_gradient[v], std::abs(g[v]));
   }
+  return sj;
+}
+
+// The flowed velocities U(x) = u + s b^J + sum_j s_j (b^j - b^(j+1)).
+std::vector<Jet> calcFlowedVelocities(const JetSpace& space, const std::vector<Jet>& u, double s,
+                                      const SegmentControls& B, const std::vector<Jet>& sj) {
+  const int J = static_cast<int>(sj.size());
   std::vector<Jet> U;
-  for (int k = 0; k < nu; ++k) {
-    Jet Uk = w.u[k];
+  for (size_t k = 0; k < u.size(); ++k) {
+    Jet Uk = u[k];
     Uk.addProduct(1.0, Jet::constant(space, s), (*B[J])[k]);
     for (int i = 0; i < J; ++i) Uk.addProduct(1.0, sj[i], (*B[i])[k] - (*B[i + 1])[k]);
     U.push_back(Uk);
   }
-  // Z_0 of the final branch at phi_s(x): the fit's quadratic in Delta = U - u*, exactly.
-  const BranchJetModel& model = fits_.get(sigma.back());
-  const BranchJetModel::QuadraticJets& z =
-      getQuadraticJets(sigma.back(), w.degree, w.check, w.x.head(nq));
-  const Eigen::VectorXd u_star = model.getVelocityCentre();
+  return U;
+}
+
+// Z_0 of the final branch at phi_s(x): the fit's quadratic in Delta = U - u*, exactly, to degree
+// kept; bias times the final branch's b is added to the velocity rows (Z_0 = Z + tau_0 Y).
+JetField composeBiasedDrift(const JetSpace& space, const BranchJetModel::QuadraticJets& z,
+                            const std::vector<Jet>& U, const Eigen::VectorXd& u_star, int kept,
+                            double bias, const std::vector<Jet>& b_final, int nq) {
+  const int nu = static_cast<int>(U.size());
+  const int n = nq + nu;
   std::vector<Jet> delta;
   for (int k = 0; k < nu; ++k) {
     Jet d = U[k];
     d.getCoefficients()[0] -= u_star[k];
     delta.push_back(d);
   }
-  // F is kept to degree D - 1 (its top degree is cleared below): every product from here on
-  // stops there. U needs all D degrees (its derivative enters F).
-  const int kept = D - 1;
   std::vector<Jet> dd;  // Delta_j Delta_k, j <= k
   for (int j = 0; j < nu; ++j)
     for (int k = j; k < nu; ++k) {
@@ -244,17 +254,25 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
       if (z.l_nonzero[i][j]) addProductFast(zi, 1.0, z.l[i][j], delta[j], kept);
     for (size_t p = 0; p < dd.size(); ++p)
       if (z.h_nonzero[i][p]) addProductFast(zi, 1.0, z.h[i][p], dd[p], kept);
-    if (w.bias != 0 && i >= nq) zi.addScaled(w.bias, (*B[J])[i - nq]);
+    if (bias != 0 && i >= nq) zi.addScaled(bias, b_final[i - nq]);
     zc.push_back(zi);
   }
-  // F = [Z_q; (dU/du)^-1 (Z_u - dU/dq Z_q)].
-  JetField F(zc.begin(), zc.begin() + nq);
+  return zc;
+}
+
+// The velocity rows of the pullback, (dU/du)^-1 (Z_u - dU/dq Z_q) with Z_q = F_q: dU/du =
+// M0 + N (M0 its constant part) is inverted by the iteration F_u <- M0^-1 (R - N F_u), which
+// gains a degree per step (N has no constant term).
+std::vector<Jet> solveVelocityRows(const JetSpace& space, const JetField& zc,
+                                   const std::vector<Jet>& U, const JetField& Fq, int D, int kept) {
+  const int nq = static_cast<int>(Fq.size());
+  const int nu = static_cast<int>(U.size());
   std::vector<Jet> R;
   for (int k = 0; k < nu; ++k) {
     Jet r = zc[nq + k];
     for (int i = 0; i < nq; ++i) {
       Jet d = U[k].derivative(i);
-      if (!isZero(d) && !isZero(F[i])) r.addProduct(-1.0, d, F[i], kept);
+      if (!isZero(d) && !isZero(Fq[i])) r.addProduct(-1.0, d, Fq[i], kept);
     }
     R.push_back(r);
   }
@@ -285,7 +303,35 @@ JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluati
         if (!isZero(N[k][j])) r[k].addProduct(-1.0, N[k][j], Fu[j], kept);
     Fu = apply(r);
   }
-  for (const Jet& f : Fu) F.push_back(f);
+  return Fu;
+}
+
+}  // namespace
+
+JetField ExactHigherOrderAveraging::calcFlowJet(Workspace& w, const FlowEvaluation& flow,
+                                                double s) {
+  const JetSpace& space = w.space;
+  const int nq = sys_.nq;
+  const int D = space.getDegree();
+  ++pullback_evaluations_;
+  const std::vector<std::vector<int>> sigma = makeSegmentBranches(flow);
+  const int J = static_cast<int>(flow.crossing_k.size());
+  SegmentControls B;
+  for (const auto& sg : sigma)
+    B.push_back(&getQuadraticJets(sg, w.degree, w.check, w.x.head(nq)).b);
+  const std::vector<Jet> sj = calcCrossingJets(w.u, B, flow, sys_.switch_u, w.crossing_gradient);
+  const std::vector<Jet> U = calcFlowedVelocities(space, w.u, s, B, sj);
+  const BranchJetModel& model = fits_.get(sigma.back());
+  const BranchJetModel::QuadraticJets& z =
+      getQuadraticJets(sigma.back(), w.degree, w.check, w.x.head(nq));
+  // F is kept to degree D - 1 (its top degree is cleared below): every product from here on
+  // stops there. U needs all D degrees (its derivative enters F).
+  const int kept = D - 1;
+  const JetField zc =
+      composeBiasedDrift(space, z, U, model.getVelocityCentre(), kept, w.bias, *B[J], nq);
+  // F = [Z_q; (dU/du)^-1 (Z_u - dU/dq Z_q)].
+  JetField F(zc.begin(), zc.begin() + nq);
+  for (const Jet& f : solveVelocityRows(space, zc, U, F, D, kept)) F.push_back(f);
   zeroTopDegree(F);
   return F;
 }
@@ -313,6 +359,115 @@ JetField ExactHigherOrderAveraging::calcPullbackJet(int degree, const Eigen::Vec
   return out;
 }
 
+namespace {
+
+// The rules of one part of a smooth piece: the fine one on the Gauss-Legendre nodes of [-1, 1],
+// the coarse one on every other node.
+struct PartRules {
+  Eigen::VectorXd nodes;
+  InterpolatoryRule fine, coarse;
+};
+
+PartRules makePartRules(int nodes) {
+  const GaussLegendreRule gl = makeGaussLegendreRule(nodes);
+  PartRules r;
+  r.nodes = gl.nodes;
+  r.fine = makeInterpolatoryRule(gl.nodes);
+  Eigen::VectorXd coarse_nodes(nodes / 2);
+  for (int i = 0; i < nodes / 2; ++i) coarse_nodes[i] = gl.nodes[2 * i];
+  r.coarse = makeInterpolatoryRule(coarse_nodes);
+  return r;
+}
+
+constexpr int kTerms = 4;  // Lambda_1, Lambda_2, the two parts of Lambda_3
+
+// The order of the averages and the degrees used of them: the value, and the Jacobian when the
+// jets have degree order + 1. Lambda_3's [G, [G, F]] and [Lambda_1, Lambda_2] need [G, F] one
+// degree higher (gf); no bracket is computed beyond what is used.
+struct TermDegrees {
+  int order = 1;
+  int used = 0;
+  int gf = 0;
+};
+
+// The integrals over [0, T] of one start branch, [rule][term]: int F, int [G, F], (none), and
+// int [G, [G, F]]; and the Magnus figure int |D F| of the fine rule.
+struct StartIntegrals {
+  std::vector<std::vector<JetField>> I;
+  double magnus = 0;
+};
+
+// Adds the nodes of one part (half-width h, F at the fine nodes, every stride-th for this rule)
+// to the integrals of one rule, and its whole integral to G at the part's start.
+void addPartIntegrals(const std::vector<JetField>& F, double h, const InterpolatoryRule& rule,
+                      int stride, const TermDegrees& deg, const Eigen::VectorXd* magnus_scale,
+                      JetField& Gstart, std::vector<JetField>& I, double& magnus) {
+  const int count = static_cast<int>(rule.nodes.size());
+  for (int i = 0; i < count; ++i) {
+    const JetField& Fi = F[stride * i];
+    JetField G = Gstart;
+    for (int m = 0; m < count; ++m) accumulate(G, h * rule.integration(i, m), F[stride * m]);
+    const double wi = h * rule.weights[i];
+    accumulate(I[0], wi, Fi);
+    if (deg.order >= 2) {
+      const JetField GF = calcJetBracket(G, Fi, deg.gf);
+      accumulate(I[1], wi, GF);
+      if (deg.order >= 3) accumulate(I[3], wi, calcJetBracket(G, GF, deg.used));
+    }
+    if (magnus_scale) {
+      const Eigen::VectorXd& scale = *magnus_scale;
+      const Eigen::MatrixXd A = getJetJacobian(Fi);
+      const Eigen::MatrixXd As = scale.cwiseInverse().asDiagonal() * A * scale.asDiagonal();
+      magnus += wi * As.jacobiSvd().singularValues()[0];
+    }
+  }
+  for (int m = 0; m < count; ++m) accumulate(Gstart, h * rule.weights[m], F[stride * m]);
+}
+
+using PullbackAt = std::function<JetField(double t)>;
+
+// The integrals of one start branch: every smooth piece between the breakpoints bps in
+// `subdivisions` parts, F from pullback_at at the fine nodes, both rules from the same values.
+StartIntegrals integrateStartBranch(const PullbackAt& pullback_at, const JetSpace& space,
+                                    const std::vector<double>& bps, int subdivisions,
+                                    const PartRules& rules, const TermDegrees& deg,
+                                    const Eigen::VectorXd* magnus_scale, bool with_coarse) {
+  StartIntegrals out;
+  out.I.assign(2, std::vector<JetField>(kTerms, makeZeroJetField(space)));
+  JetField G0 = makeZeroJetField(space), G0c = makeZeroJetField(space);
+  const int nodes = static_cast<int>(rules.nodes.size());
+  for (size_t p = 0; p + 1 < bps.size(); ++p) {
+    for (int part = 0; part < subdivisions; ++part) {
+      const double a = bps[p] + (bps[p + 1] - bps[p]) * part / subdivisions;
+      const double b = bps[p] + (bps[p + 1] - bps[p]) * (part + 1) / subdivisions;
+      const double h = 0.5 * (b - a);
+      if (!(h > 0)) continue;
+      std::vector<JetField> F;
+      for (int i = 0; i < nodes; ++i) F.push_back(pullback_at(a + h * (1 + rules.nodes[i])));
+      addPartIntegrals(F, h, rules.fine, 1, deg, magnus_scale, G0, out.I[0], out.magnus);
+      if (with_coarse)
+        addPartIntegrals(F, h, rules.coarse, 2, deg, nullptr, G0c, out.I[1], out.magnus);
+    }
+  }
+  return out;
+}
+
+// The terms from one rule's integrals: Lambda_1 = (1/T) int F, Lambda_2 = 1/(2T) int [G, F],
+// -(T/2) [Lambda_1, Lambda_2] and 1/(3T) int [G, [G, F]].
+std::vector<JetField> makeTerms(const std::vector<JetField>& I, const JetSpace& space, double T,
+                                const TermDegrees& deg) {
+  std::vector<JetField> lam(kTerms, makeZeroJetField(space));
+  lam[0] = addScaled(makeZeroJetField(space), 1.0 / T, I[0]);
+  if (deg.order >= 2) lam[1] = addScaled(makeZeroJetField(space), 1.0 / (2 * T), I[1]);
+  if (deg.order >= 3) {
+    lam[2] = addScaled(makeZeroJetField(space), -T / 2, calcJetBracket(lam[0], lam[1], deg.used));
+    lam[3] = addScaled(makeZeroJetField(space), 1.0 / (3 * T), I[3]);
+  }
+  return lam;
+}
+
+}  // namespace
+
 ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
     const Eigen::VectorXd& x, const PeriodicInput& input, int order, int degree, bool check_fit,
     bool with_magnus, bool with_coarse) {
@@ -326,84 +481,33 @@ ExactHigherOrderAveraging::Averages ExactHigherOrderAveraging::calcAverages(
       calcPrimitiveBreakpoints(input, flow.calcCrossingLevels(range.first, range.second),
                                options_.flow.samples_per_harmonic);
   const double T = input.getPeriod();
-
-  const GaussLegendreRule gl = makeGaussLegendreRule(options_.nodes);
-  const InterpolatoryRule fine = makeInterpolatoryRule(gl.nodes);
-  Eigen::VectorXd coarse_nodes(options_.nodes / 2);
-  for (int i = 0; i < options_.nodes / 2; ++i) coarse_nodes[i] = gl.nodes[2 * i];
-  const InterpolatoryRule coarse = makeInterpolatoryRule(coarse_nodes);
-  const int terms = 4;
-  // The degrees used of the averages: the value, and the Jacobian when degree = order + 1.
-  // Lambda_3's [G, [G, F]] and [Lambda_1, Lambda_2] need [G, F] one degree higher; no bracket
-  // is computed beyond what is used.
-  const int used = degree - order;
-  const int gf_degree = order >= 3 ? used + 1 : used;
-  const Eigen::VectorXd& scale = sys_.scale;
-  const int n = sys_.size();
+  const PartRules rules = makePartRules(options_.nodes);
+  TermDegrees deg;
+  deg.order = order;
+  deg.used = degree - order;
+  deg.gf = order >= 3 ? deg.used + 1 : deg.used;
 
   Averages out;
-  out.fine.assign(terms, makeZeroJetField(space));
-  out.coarse.assign(terms, makeZeroJetField(space));
+  out.fine.assign(kTerms, makeZeroJetField(space));
+  out.coarse.assign(kTerms, makeZeroJetField(space));
   const auto& starts = flow.getStartBranches();
   const double start_weight = 1.0 / static_cast<double>(starts.size());
   for (const auto& start : starts) {
-    // Integrals of this start branch: [rule][term].
-    std::vector<std::vector<JetField>> I(2, std::vector<JetField>(terms, makeZeroJetField(space)));
-    JetField G0 = makeZeroJetField(space), G0c = makeZeroJetField(space);
-    double magnus = 0;
-    for (size_t p = 0; p + 1 < bps.size(); ++p) {
-      for (int part = 0; part < options_.subdivisions; ++part) {
-        const double a = bps[p] + (bps[p + 1] - bps[p]) * part / options_.subdivisions;
-        const double b = bps[p] + (bps[p + 1] - bps[p]) * (part + 1) / options_.subdivisions;
-        const double h = 0.5 * (b - a);
-        if (!(h > 0)) continue;
-        std::vector<JetField> F;
-        for (int i = 0; i < options_.nodes; ++i) {
-          const double t = a + h * (1 + gl.nodes[i]);
-          const double s = input.calcZeroMeanPrimitive(t);
-          JetField f = makeZeroJetField(space);
-          for (const FlowEvaluation& fe : flow.calcFlow(s, start, false))
-            accumulate(f, fe.weight, calcFlowJet(w, fe, s));
-          F.push_back(std::move(f));
-        }
-        for (int r = 0; r < (with_coarse ? 2 : 1); ++r) {
-          const InterpolatoryRule& rule = r == 0 ? fine : coarse;
-          const int stride = r == 0 ? 1 : 2;
-          const int count = static_cast<int>(rule.nodes.size());
-          JetField& Gstart = r == 0 ? G0 : G0c;
-          for (int i = 0; i < count; ++i) {
-            const JetField& Fi = F[stride * i];
-            JetField G = Gstart;
-            for (int m = 0; m < count; ++m)
-              accumulate(G, h * rule.integration(i, m), F[stride * m]);
-            const double wi = h * rule.weights[i];
-            accumulate(I[r][0], wi, Fi);
-            if (order >= 2) {
-              const JetField GF = calcJetBracket(G, Fi, gf_degree);
-              accumulate(I[r][1], wi, GF);
-              if (order >= 3) accumulate(I[r][3], wi, calcJetBracket(G, GF, used));
-            }
-            if (r == 0 && with_magnus) {
-              const Eigen::MatrixXd A = getJetJacobian(Fi);
-              const Eigen::MatrixXd As = scale.cwiseInverse().asDiagonal() * A * scale.asDiagonal();
-              magnus += wi * As.jacobiSvd().singularValues()[0];
-            }
-          }
-          for (int m = 0; m < count; ++m) accumulate(Gstart, h * rule.weights[m], F[stride * m]);
-        }
-      }
-    }
-    out.magnus = std::max(out.magnus, magnus);
+    const PullbackAt pullback_at = [&](double t) {
+      const double s = input.calcZeroMeanPrimitive(t);
+      JetField f = makeZeroJetField(space);
+      for (const FlowEvaluation& fe : flow.calcFlow(s, start, false))
+        accumulate(f, fe.weight, calcFlowJet(w, fe, s));
+      return f;
+    };
+    const StartIntegrals si =
+        integrateStartBranch(pullback_at, space, bps, options_.subdivisions, rules, deg,
+                             with_magnus ? &sys_.scale : nullptr, with_coarse);
+    out.magnus = std::max(out.magnus, si.magnus);
     for (int r = 0; r < (with_coarse ? 2 : 1); ++r) {
-      std::vector<JetField> lam(terms, makeZeroJetField(space));
-      lam[0] = addScaled(makeZeroJetField(space), 1.0 / T, I[r][0]);
-      if (order >= 2) lam[1] = addScaled(makeZeroJetField(space), 1.0 / (2 * T), I[r][1]);
-      if (order >= 3) {
-        lam[2] = addScaled(makeZeroJetField(space), -T / 2, calcJetBracket(lam[0], lam[1], used));
-        lam[3] = addScaled(makeZeroJetField(space), 1.0 / (3 * T), I[r][3]);
-      }
+      const std::vector<JetField> lam = makeTerms(si.I[r], space, T, deg);
       std::vector<JetField>& dst = r == 0 ? out.fine : out.coarse;
-      for (int k = 0; k < terms; ++k) accumulate(dst[k], start_weight, lam[k]);
+      for (int k = 0; k < kTerms; ++k) accumulate(dst[k], start_weight, lam[k]);
     }
   }
   out.crossing_gradient = w.crossing_gradient;
@@ -453,7 +557,6 @@ FieldValue ExactHigherOrderAveraging::calcValue(const Eigen::VectorXd& x,
 
 namespace {
 
-constexpr int kTerms = 4;
 const char* const kTermNames[kTerms] = {
     "Lambda_1 = (1/T) int F (exact pullback)", "Lambda_2 = 1/(2T) int [G, F]",
     "Lambda_3 commutator -(T/2) [Lambda_1, Lambda_2]", "Lambda_3 integral 1/(3T) int [G, [G, F]]"};
