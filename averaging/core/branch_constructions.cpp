@@ -401,6 +401,123 @@ std::optional<MatrixEstimate> getControlDerivative(const OneSidedSeriesFields& f
   return db;
 }
 
+// The central differences of Z_0 along v at one step, and their floors (the values' errors and
+// noise, and the rounding of the step itself).
+struct CentralDifferences {
+  Eigen::ArrayXd first, second, first_floor, second_floor;
+};
+
+// Z_0 at x (z, with its floor z_floor) and the line x + t v through it.
+struct QuadraticLine {
+  const VectorField& drift;
+  const Eigen::VectorXd& x;
+  const Eigen::VectorXd& v;
+  const Eigen::VectorXd& z;
+  Eigen::ArrayXd z_floor;
+  double noise;
+  double step_noise;
+};
+
+CentralDifferences calcCentralDifferences(const QuadraticLine& line, double step) {
+  const FieldValue plus = line.drift.calcValueWithError(line.x + step * line.v);
+  const FieldValue minus = line.drift.calcValueWithError(line.x - step * line.v);
+  CentralDifferences d;
+  d.first = (plus.value - minus.value).array() / (2 * step);
+  d.second = (plus.value - 2 * line.z + minus.value).array() / (step * step);
+  const Eigen::ArrayXd pm = plus.error.array().abs() + minus.error.array().abs() +
+                            line.noise * (plus.value.array().abs() + minus.value.array().abs());
+  d.first_floor = pm / (2 * step) + d.first.abs() * (line.step_noise / step);
+  d.second_floor =
+      (pm + 2 * line.z_floor) / (step * step) + d.second.abs() * (2 * line.step_noise / step);
+  return d;
+}
+
+// d1 = D Z_0 v and d2 = D^2 Z_0 (v, v) with their errors e1, e2 (all zero when v = 0).
+struct AlongControl {
+  Eigen::VectorXd d1, d2, e1, e2;
+};
+
+AlongControl calcAlongControl(const OneSidedSeriesFields& fields, const FirstOrderSeriesFields& f,
+                              const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                              const FieldValue& biased_drift) {
+  const int n = static_cast<int>(x.size());
+  const DerivativeOptions& o = fields.bracket.derivative;
+  const double noise = o.richardson.relative_noise;
+  const double norm_v = calcScaledNorm(v, fields.scale);
+  const Eigen::VectorXd& z = biased_drift.value;
+  const Eigen::ArrayXd z_floor = biased_drift.error.array().abs() + noise * z.array().abs();
+  AlongControl out{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n),
+                   Eigen::VectorXd::Zero(n)};
+  if (!(norm_v > 0)) return out;
+  const double h = o.quadratic_step / norm_v;
+  const double step_noise = kEps * calcScaledNorm(x, fields.scale) / norm_v;
+  const QuadraticLine line{f.biased_drift, x, v, z, z_floor, noise, step_noise};
+  const CentralDifferences full = calcCentralDifferences(line, h);
+  Eigen::ArrayXd first_error = full.first_floor, second_error = full.second_floor;
+  if (o.check_quadratic) {
+    const CentralDifferences half = calcCentralDifferences(line, h / 2);
+    const double factor = o.richardson.safety_factor * 4.0 / 3.0;
+    first_error = first_error.max(factor * (full.first - half.first).abs());
+    second_error = second_error.max(factor * (full.second - half.second).abs());
+  }
+  out.d1 = full.first.matrix();
+  out.d2 = full.second.matrix();
+  out.e1 = first_error.matrix();
+  out.e2 = second_error.matrix();
+  return out;
+}
+
+// D b w along the q-direction w only, where no cached D b(q) is at hand: a tableau of Y, and
+// |D b| e_w by a rough probe (two rows, as for nested brackets) along |e_w| scaled up to the
+// size of w.
+VectorEstimate calcControlDerivativeAlong(const OneSidedSeriesFields& fields,
+                                          const FirstOrderSeriesFields& f, const Eigen::VectorXd& x,
+                                          const Eigen::VectorXd& w_q,
+                                          const Eigen::VectorXd& w_error) {
+  const int n = static_cast<int>(x.size());
+  const int nq = fields.nq;
+  const int nu = n - nq;
+  const DerivativeOptions& o = fields.bracket.derivative;
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  w.head(nq) = w_q;
+  const VectorField& control = f.control;
+  VectorEstimate d = calcDirectionalDerivative(control, x, w, o);
+  d.value.head(nq).setZero();
+  d.error.head(nq).setZero();
+  const double norm_w = calcScaledNorm(w, fields.scale);
+  if (norm_w > 0 && w_error.cwiseAbs().maxCoeff() > 0) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e.head(nq) = w_error.cwiseAbs();
+    const double ratio = calcScaledNorm(e, fields.scale) / norm_w;
+    DerivativeOptions probe = o;
+    probe.richardson.max_levels = 2;
+    probe.richardson.min_levels = 2;
+    const VectorEstimate de = calcDirectionalDerivative(control, x, e / ratio, probe);
+    d.error.tail(nu) += ratio * 2.0 * (de.value.tail(nu).cwiseAbs() + de.error.tail(nu));
+  }
+  return d;
+}
+
+// D b w for a q-direction w with its error e_w: the u rows of D Y [w; 0] (Y has no q rows),
+// from the cached D b(q) of this branch when there is one.
+VectorEstimate calcControlDerivative(const OneSidedSeriesFields& fields,
+                                     const FirstOrderSeriesFields& f, const Eigen::VectorXd& x,
+                                     const std::optional<MatrixEstimate>& full,
+                                     const Eigen::VectorXd& w_q, const Eigen::VectorXd& w_error) {
+  if (!full) return calcControlDerivativeAlong(fields, f, x, w_q, w_error);
+  const int n = static_cast<int>(x.size());
+  const int nq = fields.nq;
+  const int nu = n - nq;
+  const MatrixEstimate& db = *full;
+  VectorEstimate d;
+  d.value = Eigen::VectorXd::Zero(n);
+  d.error = Eigen::VectorXd::Zero(n);
+  d.value.tail(nu) = db.value * w_q;
+  d.error.tail(nu) = db.error * w_q.cwiseAbs() + db.value.cwiseAbs() * w_error.cwiseAbs() +
+                     (nq + 2) * kEps * (db.value.cwiseAbs() * w_q.cwiseAbs());
+  return d;
+}
+
 // The terms of one branch from the structure (see the header). Z_0 is exactly quadratic along
 // v = [0; b]: with Z_0(x + t v) = z + t d1 + (t^2 / 2) d2, the central differences
 //   D_h = (Z_0(x + h v) - Z_0(x - h v)) / (2 h),  S_h = (Z_0(x + h v) - 2 z + Z_0(x - h v)) / h^2
@@ -412,99 +529,32 @@ StructuredBranchTerms calcStructuredBranchTerms(const OneSidedSeriesFields& fiel
   const int n = static_cast<int>(x.size());
   const int nq = fields.nq;
   const int nu = n - nq;
-  const DerivativeOptions& o = fields.bracket.derivative;
-  const double noise = o.richardson.relative_noise;
   StructuredBranchTerms out;
   out.biased_drift = f.biased_drift.calcValueWithError(x);
   const FieldValue y = f.control.calcValueWithError(x);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
   v.tail(nu) = y.value.tail(nu);
-  const double norm_v = calcScaledNorm(v, fields.scale);
+  const AlongControl a = calcAlongControl(fields, f, x, v, out.biased_drift);
   const Eigen::VectorXd& z = out.biased_drift.value;
-  const Eigen::ArrayXd z_floor = out.biased_drift.error.array().abs() + noise * z.array().abs();
 
-  Eigen::VectorXd d1 = Eigen::VectorXd::Zero(n), d2 = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd e1 = Eigen::VectorXd::Zero(n), e2 = Eigen::VectorXd::Zero(n);
-  if (norm_v > 0) {
-    const double h = o.quadratic_step / norm_v;
-    const double step_noise = kEps * calcScaledNorm(x, fields.scale) / norm_v;
-    auto differences = [&](double step, Eigen::ArrayXd& first, Eigen::ArrayXd& second,
-                           Eigen::ArrayXd& first_floor, Eigen::ArrayXd& second_floor) {
-      const FieldValue plus = f.biased_drift.calcValueWithError(x + step * v);
-      const FieldValue minus = f.biased_drift.calcValueWithError(x - step * v);
-      first = (plus.value - minus.value).array() / (2 * step);
-      second = (plus.value - 2 * z + minus.value).array() / (step * step);
-      const Eigen::ArrayXd pm = plus.error.array().abs() + minus.error.array().abs() +
-                                noise * (plus.value.array().abs() + minus.value.array().abs());
-      first_floor = pm / (2 * step) + first.abs() * (step_noise / step);
-      second_floor = (pm + 2 * z_floor) / (step * step) + second.abs() * (2 * step_noise / step);
-    };
-    Eigen::ArrayXd f_full, s_full, ff_full, sf_full;
-    differences(h, f_full, s_full, ff_full, sf_full);
-    Eigen::ArrayXd first_error = ff_full, second_error = sf_full;
-    if (o.check_quadratic) {
-      Eigen::ArrayXd f_half, s_half, ff_half, sf_half;
-      differences(h / 2, f_half, s_half, ff_half, sf_half);
-      const double factor = o.richardson.safety_factor * 4.0 / 3.0;
-      first_error = first_error.max(factor * (f_full - f_half).abs());
-      second_error = second_error.max(factor * (s_full - s_half).abs());
-    }
-    d1 = f_full.matrix();
-    d2 = s_full.matrix();
-    e1 = first_error.matrix();
-    e2 = second_error.matrix();
-  }
-
-  // D b w for a q-direction w with its error e_w: the u rows of D Y [w; 0] (Y has no q rows),
-  // from the cached D b(q) of this branch.
   const std::optional<MatrixEstimate> full = getControlDerivative(fields, branch, f, x);
-  auto calcDb = [&](const Eigen::VectorXd& w_q, const Eigen::VectorXd& w_error) {
-    if (!full) {
-      // Along w only: a tableau of Y, and |D b| e_w by a rough probe (two rows, as for nested
-      // brackets) along |e_w| scaled up to the size of w.
-      Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-      w.head(nq) = w_q;
-      const VectorField& control = f.control;
-      VectorEstimate d = calcDirectionalDerivative(control, x, w, o);
-      d.value.head(nq).setZero();
-      d.error.head(nq).setZero();
-      const double norm_w = calcScaledNorm(w, fields.scale);
-      if (norm_w > 0 && w_error.cwiseAbs().maxCoeff() > 0) {
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-        e.head(nq) = w_error.cwiseAbs();
-        const double ratio = calcScaledNorm(e, fields.scale) / norm_w;
-        DerivativeOptions probe = o;
-        probe.richardson.max_levels = 2;
-        probe.richardson.min_levels = 2;
-        const VectorEstimate de = calcDirectionalDerivative(control, x, e / ratio, probe);
-        d.error.tail(nu) += ratio * 2.0 * (de.value.tail(nu).cwiseAbs() + de.error.tail(nu));
-      }
-      return d;
-    }
-    const MatrixEstimate& db = *full;
-    VectorEstimate d;
-    d.value = Eigen::VectorXd::Zero(n);
-    d.error = Eigen::VectorXd::Zero(n);
-    d.value.tail(nu) = db.value * w_q;
-    d.error.tail(nu) = db.error * w_q.cwiseAbs() + db.value.cwiseAbs() * w_error.cwiseAbs() +
-                       (nq + 2) * kEps * (db.value.cwiseAbs() * w_q.cwiseAbs());
-    return d;
-  };
-  const VectorEstimate db_z = calcDb(z.head(nq), out.biased_drift.error.head(nq));
-  out.single_bracket.value = d1;
-  out.single_bracket.error = e1;
+  const VectorEstimate db_z =
+      calcControlDerivative(fields, f, x, full, z.head(nq), out.biased_drift.error.head(nq));
+  out.single_bracket.value = a.d1;
+  out.single_bracket.error = a.e1;
   out.single_bracket.value.tail(nu) -= db_z.value.tail(nu);
   out.single_bracket.error.tail(nu) +=
-      db_z.error.tail(nu) + 2 * kEps * (d1.tail(nu).cwiseAbs() + db_z.value.tail(nu).cwiseAbs());
+      db_z.error.tail(nu) + 2 * kEps * (a.d1.tail(nu).cwiseAbs() + db_z.value.tail(nu).cwiseAbs());
   if (need_double) {
-    const VectorEstimate db_d1 = calcDb(d1.head(nq), e1.head(nq));
-    out.double_bracket.value = d2;
-    out.double_bracket.error = e2;
+    const VectorEstimate db_d1 =
+        calcControlDerivative(fields, f, x, full, a.d1.head(nq), a.e1.head(nq));
+    out.double_bracket.value = a.d2;
+    out.double_bracket.error = a.e2;
     out.double_bracket.value.head(nq).setZero();  // q rows: D_u of N(q) u along b twice
     out.double_bracket.value.tail(nu) -= 2 * db_d1.value.tail(nu);
     out.double_bracket.error.tail(nu) +=
         2 * db_d1.error.tail(nu) +
-        2 * kEps * (d2.tail(nu).cwiseAbs() + 2 * db_d1.value.tail(nu).cwiseAbs());
+        2 * kEps * (a.d2.tail(nu).cwiseAbs() + 2 * db_d1.value.tail(nu).cwiseAbs());
   } else {
     out.double_bracket.value = Eigen::VectorXd::Zero(n);
     out.double_bracket.error = Eigen::VectorXd::Zero(n);
