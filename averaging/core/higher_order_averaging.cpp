@@ -248,9 +248,11 @@ VectorEstimate calcBasisSecondOrderAverage(const std::vector<VectorField>& basis
   return out;
 }
 
-JetAverages calcJetAverages(const std::vector<JetField>& basis,
-                            const std::vector<std::string>& group,
-                            const AveragingCoefficients& coefficients, int order, int used_degree) {
+namespace {
+
+void checkJetAverageInputs(const std::vector<JetField>& basis,
+                           const std::vector<std::string>& group,
+                           const AveragingCoefficients& coefficients, int order) {
   const int k = static_cast<int>(basis.size());
   if (k == 0 || static_cast<int>(group.size()) != k || coefficients.first.size() != k)
     throw std::invalid_argument("calcJetAverages: basis, groups and coefficients differ in size");
@@ -259,34 +261,50 @@ JetAverages calcJetAverages(const std::vector<JetField>& basis,
     throw std::invalid_argument("calcJetAverages: second-order coefficients missing");
   if (order >= 3 && static_cast<int>(coefficients.third.size()) != k)
     throw std::invalid_argument("calcJetAverages: third-order coefficients missing");
-  const JetSpace& space = basis[0][0].getSpace();
-  std::vector<std::string> groups;  // in order of first appearance
-  std::vector<int> group_index(k);
-  for (int a = 0; a < k; ++a) {
-    auto it = std::find(groups.begin(), groups.end(), group[a]);
-    if (it == groups.end()) {
-      groups.push_back(group[a]);
-      it = groups.end() - 1;
-    }
-    group_index[a] = static_cast<int>(it - groups.begin());
-  }
-  JetAverages out;
-  out.order = order;
-  out.lambda1 = makeZeroJetField(space);
-  std::vector<JetField> g1(groups.size(), makeZeroJetField(space));
-  for (int a = 0; a < k; ++a) {
-    accumulate(out.lambda1, coefficients.first[a], basis[a]);
-    accumulate(g1[group_index[a]], coefficients.first[a], basis[a]);
-  }
-  for (size_t i = 0; i < groups.size(); ++i) out.terms.push_back({groups[i], 1, g1[i]});
-  if (order == 1) return out;
+}
 
-  // Lambda_3 brackets P_ab once more (and takes Lambda_2 in its commutator): P is needed one
-  // degree above what the results use.
-  const int full = basis[0][0].getSpace().getDegree();
-  const int used = used_degree < 0 ? full : used_degree;
-  const int pair_degree = used_degree < 0 ? full : (order >= 3 ? used + 1 : used);
-  // P_ab = [V_a, V_b], a < b.
+// The distinct group names in order of first appearance, and the group of every basis field.
+struct BasisGroups {
+  std::vector<std::string> names;
+  std::vector<int> index;
+};
+
+BasisGroups makeBasisGroups(const std::vector<std::string>& group) {
+  BasisGroups g;
+  g.index.resize(group.size());
+  for (size_t a = 0; a < group.size(); ++a) {
+    auto it = std::find(g.names.begin(), g.names.end(), group[a]);
+    if (it == g.names.end()) {
+      g.names.push_back(group[a]);
+      it = g.names.end() - 1;
+    }
+    g.index[a] = static_cast<int>(it - g.names.begin());
+  }
+  return g;
+}
+
+// Lambda_1 = sum_a c_a V_a, and its share per group.
+void addFirstOrder(const std::vector<JetField>& basis, const BasisGroups& groups,
+                   const AveragingCoefficients& coefficients, JetAverages& out) {
+  const JetSpace& space = basis[0][0].getSpace();
+  out.lambda1 = makeZeroJetField(space);
+  std::vector<JetField> g1(groups.names.size(), makeZeroJetField(space));
+  for (size_t a = 0; a < basis.size(); ++a) {
+    accumulate(out.lambda1, coefficients.first[a], basis[a]);
+    accumulate(g1[groups.index[a]], coefficients.first[a], basis[a]);
+  }
+  for (size_t i = 0; i < groups.names.size(); ++i) out.terms.push_back({groups.names[i], 1, g1[i]});
+}
+
+// Lambda_2 = sum_(a<b) e_ab P_ab with P_ab = [V_a, V_b] and e = E - E^T, its share per pair of
+// groups; returns the brackets P_ab (every pair at third order, which brackets them again).
+std::map<std::pair<int, int>, JetField> addSecondOrder(const std::vector<JetField>& basis,
+                                                       const BasisGroups& groups,
+                                                       const AveragingCoefficients& coefficients,
+                                                       int order, int pair_degree,
+                                                       JetAverages& out) {
+  const int k = static_cast<int>(basis.size());
+  const JetSpace& space = basis[0][0].getSpace();
   std::map<std::pair<int, int>, JetField> p;
   const Eigen::MatrixXd e = coefficients.second - coefficients.second.transpose();
   out.lambda2 = makeZeroJetField(space);
@@ -298,21 +316,28 @@ JetAverages calcJetAverages(const std::vector<JetField>& basis,
       if (e(a, b) == 0) continue;
       const JetField& pab = p.at({a, b});
       accumulate(out.lambda2, e(a, b), pab);
-      int ga = group_index[a], gb = group_index[b];
+      int ga = groups.index[a], gb = groups.index[b];
       if (ga > gb) std::swap(ga, gb);  // the name orders the groups; the contribution is e P
       auto it = g2.find({ga, gb});
       if (it == g2.end()) it = g2.emplace(std::make_pair(ga, gb), makeZeroJetField(space)).first;
       accumulate(it->second, e(a, b), pab);
     }
   for (const auto& [key, field] : g2)
-    out.terms.push_back({"[" + groups[key.first] + ", " + groups[key.second] + "]", 2, field});
-  if (order == 2) return out;
+    out.terms.push_back(
+        {"[" + groups.names[key.first] + ", " + groups.names[key.second] + "]", 2, field});
+  return p;
+}
 
+// Lambda_3 = -(T/2) [Lambda_1, Lambda_2] + sum_a [V_a, sum_(b<c) (E^a_bc - E^a_cb) P_bc].
+void addThirdOrder(const std::vector<JetField>& basis,
+                   const std::map<std::pair<int, int>, JetField>& p,
+                   const AveragingCoefficients& coefficients, int used, JetAverages& out) {
+  const JetSpace& space = basis[0][0].getSpace();
   const double T = coefficients.period;
   JetField commutator = calcJetBracket(out.lambda1, out.lambda2, used);
   for (auto& c : commutator) c *= -T / 2;
   JetField integral = makeZeroJetField(space);
-  for (int a = 0; a < k; ++a) {
+  for (size_t a = 0; a < basis.size(); ++a) {
     JetField w = makeZeroJetField(space);
     bool any = false;
     for (const auto& [key, pkb] : p) {
@@ -327,6 +352,29 @@ JetAverages calcJetAverages(const std::vector<JetField>& basis,
   out.lambda3 = addScaled(commutator, 1.0, integral);
   out.terms.push_back({"-(T/2) [Lambda_1, Lambda_2]", 3, commutator});
   out.terms.push_back({"1/(3T) int [G, [G, F]] dt", 3, integral});
+}
+
+}  // namespace
+
+JetAverages calcJetAverages(const std::vector<JetField>& basis,
+                            const std::vector<std::string>& group,
+                            const AveragingCoefficients& coefficients, int order, int used_degree) {
+  checkJetAverageInputs(basis, group, coefficients, order);
+  const BasisGroups groups = makeBasisGroups(group);
+  JetAverages out;
+  out.order = order;
+  addFirstOrder(basis, groups, coefficients, out);
+  if (order == 1) return out;
+
+  // Lambda_3 brackets P_ab once more (and takes Lambda_2 in its commutator): P is needed one
+  // degree above what the results use.
+  const int full = basis[0][0].getSpace().getDegree();
+  const int used = used_degree < 0 ? full : used_degree;
+  const int pair_degree = used_degree < 0 ? full : (order >= 3 ? used + 1 : used);
+  const std::map<std::pair<int, int>, JetField> p =
+      addSecondOrder(basis, groups, coefficients, order, pair_degree, out);
+  if (order == 2) return out;
+  addThirdOrder(basis, p, coefficients, used, out);
   return out;
 }
 
