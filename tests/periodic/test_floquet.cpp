@@ -10,13 +10,14 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "../support/constants.h"
 #include "periodic/core/floquet.h"
 
 namespace {
 
 using namespace flapbody::periodic;
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 constexpr double kLogTolerance = 1e-10;  // relative, A recovered from exp(A T)
 
 /// A = V D V^-1 with D real-block-diagonal: eigenvalues a_k +- i b_k and reals.

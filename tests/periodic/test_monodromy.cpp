@@ -16,6 +16,7 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "../support/constants.h"
 #include "periodic/core/floquet.h"
 #include "periodic/core/monodromy.h"
 #include "periodic/core/switched_flow.h"
@@ -24,7 +25,7 @@ namespace {
 
 using namespace flapbody::periodic;
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 // The acceptance figure: multipliers (and Phi entries) to 1e-8.
 constexpr double kMultiplierTolerance = 1e-8;
 
@@ -45,6 +46,29 @@ void expectSameMultipliers(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, d
     EXPECT_LT(std::abs(ea[i] - eb[i]), tol)
         << "multiplier " << i << ": " << ea[i] << " vs " << eb[i];
 }
+
+/// The period map of an ODE: its fixed-step RK4 flow over [0, period] in `steps` steps.
+VectorMap periodMap(const SwitchedOde& ode, double period, int steps) {
+  FixedStepOptions f;
+  f.steps = steps;
+  return flowMap(ode, 0.0, period, f);
+}
+
+/// A smooth nonlinear map P(x) = (sin(3 x_0) x_1, exp(x_0) + x_1^3), a point and its Jacobian
+/// there by hand.
+struct SmoothMap {
+  VectorMap map = [](const Eigen::VectorXd& x) {
+    Eigen::VectorXd y(2);
+    y << std::sin(3 * x(0)) * x(1), std::exp(x(0)) + x(1) * x(1) * x(1);
+    return y;
+  };
+  Eigen::Vector2d x{0.4, 1.3};
+  Eigen::Matrix2d jacobian() const {
+    Eigen::Matrix2d j;
+    j << 3 * std::cos(3 * x(0)) * x(1), std::sin(3 * x(0)), std::exp(x(0)), 3 * x(1) * x(1);
+    return j;
+  }
+};
 
 SwitchedOde meissner(double a, double b, double period) {
   SwitchedOde ode;
@@ -73,12 +97,10 @@ TEST(Monodromy, MeissnerEquationMatchesProductOfExponentials) {
   // (a, b): a stable case (complex multipliers on the unit circle) and an unstable one in a
   // resonance tongue (a real pair mu, 1/mu).
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{2.0, 0.6}, {1.0, 0.8}}) {
-    FixedStepOptions f;
-    f.steps = 2000;
     MonodromyOptions o;
     o.relative_step = 1e-3;
     const MonodromyResult m = monodromyByDifferences(
-        flowMap(meissner(a, b, period), 0.0, period, f), Eigen::Vector2d(0.3, -0.2), o);
+        periodMap(meissner(a, b, period), period, 2000), Eigen::Vector2d(0.3, -0.2), o);
     const Eigen::Matrix2d exact = meissnerClosedForm(a, b, period);
     EXPECT_LT((m.phi - exact).cwiseAbs().maxCoeff(), kMultiplierTolerance)
         << "a = " << a << ", b = " << b << "\n"
@@ -130,10 +152,8 @@ struct Mathieu {
 TEST(Monodromy, DampedMathieuMatchesIndependentDopri5) {
   const Mathieu m;
   const double period = kPi;
-  FixedStepOptions f;
-  f.steps = 2000;
   const MonodromyResult r =
-      monodromyByDifferences(flowMap(m.ode(), 0.0, period, f), Eigen::Vector2d(0.0, 0.0));
+      monodromyByDifferences(periodMap(m.ode(), period, 2000), Eigen::Vector2d(0.0, 0.0));
   const Eigen::Matrix2d ref = m.referenceMonodromy(period);
   EXPECT_LT((r.phi - ref).cwiseAbs().maxCoeff(), kMultiplierTolerance) << r.phi << "\nvs\n" << ref;
   expectSameMultipliers(r.phi, ref, kMultiplierTolerance);
@@ -148,11 +168,7 @@ TEST(Monodromy, DampedMathieuMatchesIndependentDopri5) {
 TEST(Monodromy, StepStudyShowsFourthOrder) {
   const Mathieu m;
   const double period = kPi;
-  const auto map_for = [&](int steps) {
-    FixedStepOptions f;
-    f.steps = steps;
-    return flowMap(m.ode(), 0.0, period, f);
-  };
+  const auto map_for = [&](int steps) { return periodMap(m.ode(), period, steps); };
   const StepStudy s =
       monodromyStepStudy(map_for, Eigen::Vector2d(0.1, 0.0), {20, 40, 80, 160}, {}, 4.0);
   ASSERT_EQ(s.entries.size(), 4u);
@@ -234,13 +250,13 @@ TEST(Monodromy, StateDependentSwitchCarriesSaltationMatrix) {
   const Eigen::Matrix2d Phi1 = (sw.A1 * ts).exp(), Phi2 = (sw.A2 * (T - ts)).exp();
   const Eigen::Matrix2d exact = Phi2 * S * Phi1;
 
-  FixedStepOptions f;
-  f.steps = 1000;
-  const auto map = flowMap(sw.ode(), 0.0, T, f);
+  constexpr int kSteps = 1000;
   MonodromyOptions o;
   o.relative_step = 1e-4;  // small enough that no perturbed run loses the event
-  const MonodromyResult m = monodromyByDifferences(map, x0, o);
+  const MonodromyResult m = monodromyByDifferences(periodMap(sw.ode(), T, kSteps), x0, o);
   // Only one event: the crossing of g = 0.
+  FixedStepOptions f;
+  f.steps = kSteps;
   const FlowResult run = integrateFixedStep(sw.ode(), 0.0, T, x0, {-1}, f);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_NEAR(run.events[0].time, ts, 1e-10);
@@ -256,14 +272,10 @@ TEST(Monodromy, StateDependentSwitchCarriesSaltationMatrix) {
 }
 
 TEST(Monodromy, ErrorEstimateBoundsTheErrorOnASmoothMap) {
-  const VectorMap P = [](const Eigen::VectorXd& x) {
-    Eigen::VectorXd y(2);
-    y << std::sin(3 * x(0)) * x(1), std::exp(x(0)) + x(1) * x(1) * x(1);
-    return y;
-  };
-  const Eigen::Vector2d x(0.4, 1.3);
-  Eigen::Matrix2d exact;
-  exact << 3 * std::cos(3 * x(0)) * x(1), std::sin(3 * x(0)), std::exp(x(0)), 3 * x(1) * x(1);
+  const SmoothMap smooth;
+  const VectorMap& P = smooth.map;
+  const Eigen::Vector2d& x = smooth.x;
+  const Eigen::Matrix2d exact = smooth.jacobian();
   for (double step : {1e-2, 1e-3}) {
     for (bool richardson : {true, false}) {
       MonodromyOptions o;
@@ -324,14 +336,10 @@ TEST(Monodromy, UnitColumnsAndCentralDifferencesAloneCostFewerRuns) {
 TEST(Monodromy, TruncationFromTheCoarsestLevelBoundsTheFinestDifference) {
   // A map that does not depend on the step count: the levels differ by nothing, and the
   // finest Phi = D(h) must carry the coarsest level's truncation estimate.
-  const VectorMap P = [](const Eigen::VectorXd& x) {
-    Eigen::VectorXd y(2);
-    y << std::sin(3 * x(0)) * x(1), std::exp(x(0)) + x(1) * x(1) * x(1);
-    return y;
-  };
-  const Eigen::Vector2d x(0.4, 1.3);
-  Eigen::Matrix2d exact;
-  exact << 3 * std::cos(3 * x(0)) * x(1), std::sin(3 * x(0)), std::exp(x(0)), 3 * x(1) * x(1);
+  const SmoothMap smooth;
+  const VectorMap& P = smooth.map;
+  const Eigen::Vector2d& x = smooth.x;
+  const Eigen::Matrix2d exact = smooth.jacobian();
   MonodromyOptions o;
   o.relative_step = 1e-2;
   o.truncation_from_coarsest = true;

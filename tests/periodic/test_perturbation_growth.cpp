@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "../support/constants.h"
 #include "periodic/core/floquet.h"
 #include "periodic/core/monodromy.h"
 #include "periodic/core/shooting.h"
@@ -18,7 +19,7 @@ namespace {
 
 using namespace flapbody::periodic;
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 
 SwitchedOde duffingCoulomb() {
   const double d = 0.15, w0 = 1.3, beta = 0.1, mu = 0.05, F = 2.0;

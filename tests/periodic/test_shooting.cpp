@@ -12,6 +12,7 @@
 #include <iostream>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "../support/constants.h"
 #include "periodic/core/floquet.h"
 #include "periodic/core/monodromy.h"
 #include "periodic/core/shooting.h"
@@ -21,7 +22,7 @@ namespace {
 
 using namespace flapbody::periodic;
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 // RK4 at T/2000 on this system: ~1e-12; the orbit is solved to a residual of 1e-12.
 constexpr double kOrbitTolerance = 1e-9;
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "../support/constants.h"
 #include "periodic/core/switched_flow.h"
 
 namespace {
@@ -18,7 +19,7 @@ using flapbody::periodic::integrateFixedStep;
 using flapbody::periodic::SwitchedFlowError;
 using flapbody::periodic::SwitchedOde;
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 // RK4 integrates a quadratic motion exactly: only rounding and the root tolerance remain.
 constexpr double kExactSchemeTolerance = 1e-12;
 // Event times are located to event_time_tolerance * h of the discrete crossing.

@@ -26,6 +26,7 @@
 #include <complex>
 #include <iostream>
 
+#include "../support/constants.h"
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
 #include "plugin/model_description.h"
@@ -33,7 +34,7 @@
 namespace flapbody::periodic {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using flapbody::test::kPi;
 // The parameters as written in urdf/examples/kapitza_slider_pendulum.urdf.
 constexpr double kCartMass = 0.7, kArmMass = 0.3, kArmLength = 0.4, kArmIyy = 0.005;
 constexpr double kAmplitude = 150, kBias = 9.81, kFrequency = 5;
