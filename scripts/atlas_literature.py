@@ -20,6 +20,17 @@ SUN_THREE_MODES = ("one unstable oscillatory mode (pitch and horizontal motion),
                    "fast subsidence (pitch and horizontal motion), one stable slow subsidence "
                    "(mainly vertical)")
 
+# The Sun group's survey of several hovering insects, quoted for each of them alike.
+SUN_WANG_XIONG_2007 = {
+    "reference": "Sun, Wang and Xiong 2007, Dynamic flight stability of hovering insects, "
+                 "Acta Mech. Sin. 23, 231-246",
+    "aerodynamics": "CFD (Navier-Stokes) stability derivatives, rigid body with "
+                    "wingbeat-averaged forces",
+    "modes": SUN_THREE_MODES,
+    "verdict": "unstable",
+    "checked": "not re-checked",
+}
+
 INSECTS = [
     {
         "name": "hawkmoth",
@@ -102,13 +113,7 @@ INSECTS = [
              "modes": SUN_THREE_MODES,
              "verdict": "unstable (but controllable)",
              "checked": "summary"},
-            {"reference": "Sun, Wang and Xiong 2007, Dynamic flight stability of hovering "
-                          "insects, Acta Mech. Sin. 23, 231-246",
-             "aerodynamics": "CFD (Navier-Stokes) stability derivatives, rigid body with "
-                             "wingbeat-averaged forces",
-             "modes": SUN_THREE_MODES,
-             "verdict": "unstable",
-             "checked": "not re-checked"},
+            SUN_WANG_XIONG_2007,
         ],
     },
     {
@@ -134,13 +139,7 @@ INSECTS = [
                       "and a stable fast subsidence",
              "verdict": "unstable (longitudinal and lateral)",
              "checked": "summary"},
-            {"reference": "Sun, Wang and Xiong 2007, Dynamic flight stability of hovering "
-                          "insects, Acta Mech. Sin. 23, 231-246",
-             "aerodynamics": "CFD (Navier-Stokes) stability derivatives, rigid body with "
-                             "wingbeat-averaged forces",
-             "modes": SUN_THREE_MODES,
-             "verdict": "unstable",
-             "checked": "not re-checked"},
+            SUN_WANG_XIONG_2007,
         ],
     },
 ]
