@@ -85,6 +85,12 @@ if(Python_EXECUTABLE)
                    --flapbody $<TARGET_FILE:flapbody>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(scripts.write_atlas PROPERTIES TIMEOUT 300)
+  # Functions under 80 lines in the library and the front end (scripts/long_functions.py, checked
+  # first on a file of known function lengths).
+  add_test(NAME scripts.long_functions
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/scripts/test_long_functions.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(scripts.long_functions PROPERTIES TIMEOUT 120)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
