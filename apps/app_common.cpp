@@ -11,6 +11,7 @@
 
 #include "plugin/hover_figures.h"
 #include "plugin/model_description.h"
+#include "plugin/model_error.h"
 #include "plugin/model_structure.h"
 
 namespace flapbody::app {
@@ -71,7 +72,13 @@ void Progress::finish() {
 }
 
 FlapModel loadModel(const std::string& path, const BuildOptions& options) {
-  return FlapModel::build(readModelFile(path), options);
+  ModelDescription d = readModelFile(path);
+  // The commands' fixed joints come from --fix: refused here in the flag's words, before the
+  // builder would refuse them in its own.
+  for (const auto& f : options.fixed_joints)
+    if (!d.findJoint(f))
+      throw ModelError(d.file, "--fix '" + f + "'", "no joint of that name in the model");
+  return FlapModel::build(d, options);
 }
 
 std::string describeInputUnit(const FlapModel& model) {
@@ -88,16 +95,29 @@ std::function<void(const std::string&)> stderrProgress() {
   };
 }
 
+bool parseFiniteNumber(const std::string& text, double& value) {
+  double v = 0;
+  size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return false;
+  value = v;
+  return true;
+}
+
 bool parseAmplitude(const std::string& text, double& value) {
   if (text == "eq19") return true;
-  try {
-    size_t used = 0;
-    value = std::stod(text, &used);
-    if (used != text.size() || !std::isfinite(value)) throw std::invalid_argument("");
-  } catch (const std::exception&) {
+  if (!parseFiniteNumber(text, value))
     throw std::invalid_argument("--U: '" + text +
                                 "' is neither a number (N m or N per actuated joint) nor 'eq19'");
-  }
+  warnAboutAmplitude(text, value);
+  return false;
+}
+
+void warnAboutAmplitude(const std::string& text, double value) {
   if (value == 0.0)
     std::cerr << "warning: --U 0: no periodic input (only the bias acts); with lift from flapping "
                  "the weight cannot be carried, so no hover is analysed\n";
@@ -105,21 +125,22 @@ bool parseAmplitude(const std::string& text, double& value) {
     std::cerr << "warning: --U " << text
               << ": a negative amplitude is the positive one half a period later (U cos wt = "
                  "-U cos w(t + T/2)); results are those of that phase of the input\n";
-  return false;
 }
 
 void checkFlapAmplitude(const FlapModel& model, double U, const std::string& source) {
   const HoverFigures h = calcHoverFigures(model);
   const double amplitude = calcFlapAmplitude(h, U);
-  const double deg = amplitude * 180.0 / M_PI;
-  std::ostringstream what;
-  what << source << ": a flap semi-amplitude of " << deg
-       << " deg (U_total / (I_F omega^2), the wings' harmonic response)";
-  if (amplitude > kMaxFlapSemiAmplitude)
-    throw std::invalid_argument(what.str() +
-                                "; above 180 deg the stroke sweeps more than a full turn");
+  auto describe = [&](double degrees) {
+    std::ostringstream what;
+    what << source << ": a flap semi-amplitude of " << degrees
+         << " deg (U_total / (I_F omega^2), the wings' harmonic response)";
+    return what.str();
+  };
+  refuseBeyondFullTurn(amplitude,
+                       [&](double degrees) { return describe(degrees) + "; " + kFullTurnReason; });
   if (amplitude > kDoubtfulFlapSemiAmplitude)
-    std::cerr << "warning: " << what.str() << "; above 90 deg the two strokes overlap\n";
+    std::cerr << "warning: " << describe(amplitude * 180.0 / M_PI)
+              << "; above 90 deg the two strokes overlap\n";
 }
 
 }  // namespace flapbody::app

@@ -73,8 +73,16 @@ std::string describeInputUnit(const FlapModel& model);
 /// Progress lines on stderr ("flapbody: <line>").
 std::function<void(const std::string&)> stderrProgress();
 
+/// The whole of `text` as a finite number (std::stod's syntax); false, value untouched, for
+/// anything else (empty, trailing characters, NaN, infinite, out of range). Every flag that
+/// takes a number reads it here and words its own refusal.
+bool parseFiniteNumber(const std::string& text, double& value);
+
 /// Parses "eq19" or a number for --U (per actuated joint). Returns true for eq19.
 bool parseAmplitude(const std::string& text, double& value);
+/// The warnings of an amplitude U given as `text` (0: no periodic input; negative: the other
+/// phase), on stderr.
+void warnAboutAmplitude(const std::string& text, double value);
 
 /// Refuses an input amplitude U whose flap semi-amplitude (calcFlapAmplitude) exceeds a full
 /// turn, and warns on stderr above 90 deg; `source` names where U came from ("--U 1000").

@@ -1,8 +1,10 @@
 #include "apps/averaging_options.h"
 
 #include <cmath>
+#include <optional>
 
 #include "apps/app_common.h"
+#include "plugin/model_error.h"
 
 namespace flapbody::app {
 
@@ -21,6 +23,76 @@ void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U) {
   sub->add_flag("--json", o.json, "print JSON");
 }
 
+std::pair<std::string, double> parseAssignment(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("'" + text + "' is not NAME=VALUE");
+  const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  double v = 0;
+  if (!parseFiniteNumber(value, v))
+    throw std::invalid_argument("'" + text + "': the value '" + value +
+                                "' is not a finite number (SI units: rad, m, rad/s, m/s)");
+  return {name, v};
+}
+
+CoordinateValues parseAssignments(const std::vector<std::string>& texts) {
+  CoordinateValues out;
+  for (const std::string& t : texts) out.push_back(parseAssignment(t));
+  return out;
+}
+
+std::string describeCoordinateError(const CoordinateError& e) {
+  const std::string& name = e.getCoordinate();
+  if (e.getKind() == CoordinateError::Kind::Unknown)
+    return "unknown coordinate '" + name + "' (the state is: " + joinNames(e.getStateNames()) + ")";
+  if (e.getKind() == CoordinateError::Kind::GivenTwice)
+    return "coordinate '" + name + "' is set twice";
+  return e.what();
+}
+
+std::string describeAtError(const CoordinateError& e, const std::vector<std::string>& at) {
+  const std::string& name = e.getCoordinate();
+  switch (e.getKind()) {
+    case CoordinateError::Kind::Unknown:
+      return "--at: " + describeCoordinateError(e);
+    case CoordinateError::Kind::GivenTwice:
+      return describeCoordinateError(e);
+    case CoordinateError::Kind::Fixed: {
+      std::string text = name;
+      for (const std::string& a : at)
+        if (a.substr(0, a.find('=')) == name) {
+          text = a;
+          break;
+        }
+      return "--at " + text +
+             ": the flap positions are set by --operating-point symmetric "
+             "(phi_bar = -epsilon); use --operating-point paper to set them";
+    }
+    case CoordinateError::Kind::NotFinite:
+      break;
+  }
+  return std::string("--at: ") + e.what();
+}
+
+namespace {
+
+/// The series flags' combination (the library checks the same in its own words).
+void checkSeriesFlags(const AveragingCliOptions& o, averaging::AveragingMethod method,
+                      const std::optional<averaging::SeriesConstruction>& construction) {
+  if (method == averaging::AveragingMethod::Exact && (construction || o.n_given))
+    throw std::invalid_argument(
+        "--smoothing and --n apply to the series method only (the exact pullback uses the model "
+        "as simulated and has no smoothing parameter)");
+  if (!o.n_given) return;
+  if (construction == averaging::SeriesConstruction::OneSided)
+    throw std::invalid_argument("--n implies --smoothing smoothed, not one-sided");
+  if (!(o.n > 0) || !std::isfinite(o.n))
+    throw std::invalid_argument("--n must be a positive number of seconds (got " +
+                                flapbody::formatNumber(o.n) + ")");
+}
+
+}  // namespace
+
 averaging::AveragingSettings toSettings(const AveragingCliOptions& o) {
   averaging::AveragingSettings s;
   try {
@@ -28,17 +100,24 @@ averaging::AveragingSettings toSettings(const AveragingCliOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("--method: ") + e.what());
   }
-  if (!o.smoothing.empty()) {
-    s.construction = averaging::parseSeriesConstruction(o.smoothing);
-    s.construction_given = true;
-  }
+  if (!o.smoothing.empty()) s.construction = averaging::parseSeriesConstruction(o.smoothing);
   if (o.n_given) s.smoothing = o.n;
-  s.at = o.at;
   if (!o.U.empty()) {
     double U = 0;
     if (parseAmplitude(o.U, U))
       throw std::invalid_argument("--U eq19: use `flapbody trim` or give a number");
     s.U = U;
+  }
+  checkSeriesFlags(o, s.method, s.construction);
+  for (const std::string& a : o.at) {
+    try {
+      s.at.push_back(parseAssignment(a));
+    } catch (const std::invalid_argument& e) {
+      // A malformed entry names the flag; a bad number quotes the entry as given.
+      const std::string what = e.what();
+      throw std::invalid_argument(what.find("NAME=VALUE") != std::string::npos ? "--at: " + what
+                                                                               : what);
+    }
   }
   return s;
 }

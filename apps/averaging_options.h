@@ -25,20 +25,32 @@ struct AveragingCliOptions {
 
 /// Adds MODEL, --method, --smoothing, --n, --at, --json (and --U when with_U).
 void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U);
-/// Validated settings; std::invalid_argument names the option.
+/// Validated settings: the flags parsed (--at into coordinate values) and their combination
+/// checked; std::invalid_argument names the flag.
 averaging::AveragingSettings toSettings(const AveragingCliOptions& o);
 
-/// Runs `f`, prefixing "--at: " to operating-point errors (unknown coordinate, bad NAME=VALUE).
+/// "NAME=VALUE" (as given to --at or --perturb; VALUE in SI units: rad, m, rad/s, m/s) ->
+/// (NAME, VALUE). Throws std::invalid_argument for a missing '=', an empty name or a value that
+/// is not a finite number.
+std::pair<std::string, double> parseAssignment(const std::string& text);
+/// Every entry of a NAME=VALUE list, in order, without "--at" context (callers add theirs).
+CoordinateValues parseAssignments(const std::vector<std::string>& texts);
+
+/// The command line's words for a coordinate that an analysis refused: "unknown coordinate 'x'
+/// (the state is: ...)", "coordinate 'x' is set twice" (other kinds: the library's message).
+std::string describeCoordinateError(const CoordinateError& e);
+/// The same for a coordinate of --at, with the flag (at: the --at texts, for the entry the
+/// message quotes).
+std::string describeAtError(const CoordinateError& e, const std::vector<std::string>& at);
+
+/// Runs `f`, putting errors of the --at coordinates (unknown, given twice, set by the
+/// symmetric operating point) into the command line's words.
 template <class F>
 auto withAtContext(const AveragingCliOptions& o, F f) -> decltype(f()) {
   try {
     return f();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (!o.at.empty() &&
-        (what.rfind("unknown coordinate", 0) == 0 || what.find("NAME=VALUE") != std::string::npos))
-      throw std::invalid_argument("--at: " + what);
-    throw;
+  } catch (const CoordinateError& e) {
+    throw std::invalid_argument(describeAtError(e, o.at));
   }
 }
 

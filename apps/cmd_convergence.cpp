@@ -12,6 +12,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "apps/app_common.h"
@@ -36,14 +37,8 @@ std::vector<double> parseFactors(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !(v > 0) || !std::isfinite(v))
+    if (!parseFiniteNumber(item, v) || !(v > 0))
       throw std::invalid_argument("--omega-factors: '" + item + "' is not a positive number");
     out.push_back(v);
   }
@@ -69,15 +64,8 @@ constexpr const char* kInputScaling =
 
 /// --U: the amplitude per actuated joint at factor 1 (0 when not given).
 double parseGivenAmplitude(const std::string& text) {
-  if (text.empty()) return 0;
-  size_t used = 0;
   double U = 0;
-  try {
-    U = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(U))
+  if (!text.empty() && !parseFiniteNumber(text, U))
     throw std::invalid_argument("--U " + text +
                                 ": not a number (the amplitude per actuated joint at factor 1)");
   return U;
@@ -143,10 +131,11 @@ nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base
   // The theorem's limit is omega -> infinity at a fixed U / omega: the given amplitudes (used
   // where U is not trimmed: a model without lift) scale with omega; the bias carries a weight
   // and stays.
-  ConvergenceCli ok = o;
+  std::optional<double> U;
   if (!o.U.empty()) {
     d.stroke->amplitude = parseGivenAmplitude(o.U) * k;
-    ok.U = formatNumber(*d.stroke->amplitude);  // reads back as the same double
+    U = *d.stroke->amplitude;
+    warnAboutAmplitude(formatNumber(*U), *U);
   } else if (d.stroke->amplitude) {
     *d.stroke->amplitude *= k;
   }
@@ -154,9 +143,10 @@ nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base
   for (double& b : d.stroke->harmonics_sin) b *= k;
   const FlapModel model = FlapModel::build(d);
   progress("convergence: omega factor " + formatNumber(k));
-  OrbitRun r = solveOrbit(model, ok, progress);
-  const periodic::HoverFloquet f = analyzeFloquet(r, ok, progress);
-  const auto cs = compareWithAveraging(model, r.orbit, f, methods, o.at, progress);
+  OrbitRun r = solveOrbit(model, o, progress, U);
+  const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
+  const auto cs =
+      compareWithAveraging(model, r.orbit, f, methods, parseAssignments(o.at), progress);
   nlohmann::json row;
   row["omega_factor"] = k;
   row["frequency"] = d.stroke->frequency;

@@ -40,7 +40,8 @@ void run(const FloquetCli& o) {
     if (model.getActuated().empty() || model.getNumWings() == 0) {
       comparison_note = "no averaged comparison: the model has no wings";
     } else {
-      comparison = compareWithAveraging(model, r.orbit, f, methods, o.at, progress);
+      comparison =
+          compareWithAveraging(model, r.orbit, f, methods, parseAssignments(o.at), progress);
     }
   }
   nlohmann::json j = orbitJson(r.orbit);

@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "apps/app_common.h"
+#include "apps/averaging_options.h"
 #include "apps/number_format.h"
 #include "apps/report_document.h"
 #include "apps/report_figures.h"
@@ -65,7 +66,7 @@ void checkPerturbationNames(const FlapModel& model, const std::vector<std::strin
   for (const std::string& a : perturbation) {
     std::pair<std::string, double> p;
     try {
-      p = averaging::parseAssignment(a);
+      p = parseAssignment(a);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("--perturb " + a + ": " + e.what());
     }
@@ -165,7 +166,11 @@ void run(ReportCli& c) {
       std::error_code ec;
       std::filesystem::remove(c.out, ec);  // only if still empty
     }
-    throw;
+    try {
+      throw;
+    } catch (const CoordinateError& e) {  // a coordinate of --at, in the command's words
+      throw std::invalid_argument(describeCoordinateError(e));
+    }
   }
   const report::FigureResult figs = addFigures(c, data);
   addViewer(c, data, figs);

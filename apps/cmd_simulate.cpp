@@ -129,6 +129,8 @@ SimulatedModel buildSimulatedModel(const SimulateOptions& o) {
 SimulationResult runSimulation(const SimulateOptions& o, const FlapModel& model) {
   const SimTK::State s0 = makeInitialState(
       model, o.init == "rest" ? InitialCondition::Rest : InitialCondition::Harmonic);
+  if (!(o.accuracy > 0 && o.accuracy < 1))
+    throw std::invalid_argument("--accuracy must lie in (0, 1)");
   SimulationOptions so;
   so.cycles = o.cycles;
   so.accuracy = o.accuracy;

@@ -80,6 +80,12 @@ void printSymmetric(std::ostream& out, const averaging::SymmetricDecomposition& 
 
 const char* kOrderNames[] = {"", "first", "second", "third"};
 
+averaging::OperatingPointChoice parseOperatingPoint(const std::string& name) {
+  if (name == "paper") return averaging::OperatingPointChoice::Paper;
+  if (name == "symmetric") return averaging::OperatingPointChoice::Symmetric;
+  throw std::invalid_argument("--operating-point must be paper or symmetric (got '" + name + "')");
+}
+
 void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice op) {
   const FlapModel model = loadModel(o.model);
   averaging::HigherOrderSettings hs;
@@ -136,8 +142,7 @@ void run(const StabilityCli& o) {
   if (o.order < 1 || o.order > 3)
     throw std::invalid_argument("--order " + std::to_string(o.order) +
                                 ": the averaging order must be 1, 2 or 3");
-  const averaging::OperatingPointChoice op =
-      averaging::parseOperatingPointChoice(o.operating_point);
+  const averaging::OperatingPointChoice op = parseOperatingPoint(o.operating_point);
   if (o.order >= 2) {
     runHigherOrder(o, op);
     return;
@@ -145,7 +150,7 @@ void run(const StabilityCli& o) {
   const FlapModel model = loadModel(o.model);
   averaging::AveragingSettings s = toSettings(o);
   s.progress = stderrProgress();
-  std::vector<std::pair<std::string, double>> op_positions;
+  CoordinateValues op_positions;
   if (op == averaging::OperatingPointChoice::Symmetric) {
     if (s.U)
       throw std::invalid_argument(

@@ -122,8 +122,7 @@ void checkSettings(const SweepCli& o, const SweepPlan& plan) {
           "--param n: the smoothing parameter belongs to the series "
           "method (--method series)");
     if (o.n_given) throw std::invalid_argument("--param n and --n: give only one");
-    if (plan.settings.construction_given &&
-        plan.settings.construction == averaging::SeriesConstruction::OneSided)
+    if (plan.settings.construction == averaging::SeriesConstruction::OneSided)
       throw std::invalid_argument("--param n sweeps the smoothed construction, not one-sided");
   }
   if (name == "U" && !o.U.empty())
@@ -302,6 +301,7 @@ SweepPlan makeSweepPlan(const SweepCli& o) {
   plan.to = o.to;
   plan.steps = o.steps;
   plan.settings = toSettings(o);
+  plan.at = o.at;
   plan.floquet = o.floquet;
   checkSettings(o, plan);
   plan.identity = makeSweepIdentity(plan);

@@ -15,11 +15,10 @@ std::vector<int> averagingOrders() { return {1, 2, 3}; }
 namespace {
 
 /// The orbit's guesses of positions (not rates): where the averaged trim holds its positions.
-std::vector<std::string> positionGuesses(const FlapModel& model,
-                                         const std::vector<std::string>& guesses) {
-  std::vector<std::string> out;
-  for (const std::string& g : guesses) {
-    const int i = model.findStateIndex(averaging::parseAssignment(g).first);
+CoordinateValues positionGuesses(const FlapModel& model, const CoordinateValues& guesses) {
+  CoordinateValues out;
+  for (const auto& g : guesses) {
+    const int i = model.findStateIndex(g.first);
     if (i >= 0 && i < model.getStructure().nq) out.push_back(g);
   }
   return out;
@@ -28,17 +27,14 @@ std::vector<std::string> positionGuesses(const FlapModel& model,
 averaging::AveragingSettings makeComparisonSettings(const periodic::HoverOrbit& orbit,
                                                     const std::string& method,
                                                     const std::string& point,
-                                                    const std::vector<std::string>& positions) {
+                                                    const CoordinateValues& positions) {
   averaging::AveragingSettings s;
   s.method = averaging::parseAveragingMethod(method);
   if (point == "averaged_trim") s.at = positions;
   if (point == "orbit_t0") {
     s.U = orbit.U;
-    for (size_t i = 0; i < orbit.state_names.size(); ++i) {
-      std::ostringstream a;
-      a << std::setprecision(17) << orbit.state_names[i] << "=" << orbit.x0[i];
-      s.at.push_back(a.str());
-    }
+    for (size_t i = 0; i < orbit.state_names.size(); ++i)
+      s.at.push_back({orbit.state_names[i], orbit.x0[i]});
   }
   return s;
 }
@@ -73,13 +69,16 @@ std::vector<AveragedComparison> compareAtPoint(const FlapModel& model,
                                                const periodic::HoverOrbit& orbit,
                                                const Eigen::VectorXcd& mu,
                                                const std::string& method, const std::string& point,
-                                               const std::vector<std::string>& positions) {
+                                               const CoordinateValues& positions) {
   const averaging::AveragingSettings s = makeComparisonSettings(orbit, method, point, positions);
   std::vector<AveragedComparison> rows;
   for (int order : averagingOrders()) rows.push_back(makeRow(order, method, point));
   averaging::AveragedStability a;
   try {
     a = averaging::calcAveragedStability(model, s);
+  } catch (const CoordinateError& e) {  // the guesses as an operating point: in --at's words
+    for (auto& r : rows) r.not_available = describeAtError(e, {});
+    return rows;
   } catch (const std::exception& e) {  // no first-order trim: no row at this point
     for (auto& r : rows) r.not_available = e.what();
     return rows;
@@ -124,9 +123,8 @@ std::vector<AveragedComparison> compareAtPoint(const FlapModel& model,
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
-    const std::vector<std::string>& guesses,
-    const std::function<void(const std::string&)>& progress) {
-  const std::vector<std::string> positions = positionGuesses(model, guesses);
+    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress) {
+  const CoordinateValues positions = positionGuesses(model, guesses);
   Eigen::VectorXcd mu(floquet.analysis.multipliers.size());
   for (size_t i = 0; i < floquet.analysis.multipliers.size(); ++i)
     mu[i] = floquet.analysis.multipliers[i].mu;

@@ -52,13 +52,12 @@ struct AveragedComparison {
 std::vector<int> averagingOrders();
 
 /// Comparisons for each method in `methods` ("series", "exact") and both operating points.
-/// guesses: the orbit's NAME=VALUE guesses; those of positions are held at the averaged trim.
-/// progress: one line per computation.
+/// guesses: the orbit's guesses by coordinate name; those of positions are held at the averaged
+/// trim. progress: one line per computation.
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
-    const std::vector<std::string>& guesses,
-    const std::function<void(const std::string&)>& progress);
+    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress);
 
 nlohmann::json comparisonJson(const std::vector<AveragedComparison>& c,
                               const periodic::HoverFloquet& floquet);

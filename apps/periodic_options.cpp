@@ -1,5 +1,6 @@
 #include "apps/periodic_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -25,7 +26,8 @@ void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
 }
 
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
-                    const std::function<void(const std::string&)>& progress) {
+                    const std::function<void(const std::string&)>& progress,
+                    std::optional<double> U_given) {
   if (!(o.accuracy > 0 && o.accuracy < 1))
     throw std::invalid_argument("--accuracy " + formatNumber(o.accuracy) + ": must lie in (0, 1)");
   if (o.steps < 8)
@@ -37,14 +39,24 @@ OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
   ho.accuracy = o.accuracy;
   ho.progress = progress;
   for (const std::string& a : o.at) {
+    std::pair<std::string, double> guess;
     try {
-      ho.initial.push_back(averaging::parseAssignment(a));
+      guess = parseAssignment(a);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--at: ") + e.what());
     }
+    // --at given twice for one coordinate: the last one counts.
+    auto& initial = ho.initial;
+    initial.erase(std::remove_if(initial.begin(), initial.end(),
+                                 [&](const auto& g) { return g.first == guess.first; }),
+                  initial.end());
+    initial.push_back(guess);
   }
   OrbitRun run;
-  if (!o.U.empty()) {
+  if (U_given) {
+    ho.U = *U_given;
+    run.U_guess_source = "given";
+  } else if (!o.U.empty()) {
     double U = 0;
     if (parseAmplitude(o.U, U)) U = calcHoverFigures(model).U_trim_eq19;
     if (!std::isfinite(U)) throw std::invalid_argument("--U " + o.U + ": not a finite number");
@@ -76,10 +88,8 @@ OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
   }
   try {
     run.orbit = periodic::solveHoverOrbit(*run.map, ho);
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (what.rfind("unknown coordinate", 0) == 0) throw std::invalid_argument("--at: " + what);
-    throw;
+  } catch (const CoordinateError& e) {
+    throw std::invalid_argument(describeAtError(e, o.at));
   }
   return run;
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,11 @@ struct OrbitRun {
 };
 
 /// Validates the options (std::invalid_argument naming the option and value) and solves the
-/// orbit of `model`. ShootingError propagates with the last residual.
+/// orbit of `model`. ShootingError propagates with the last residual. U_given: the fixed U per
+/// actuated joint instead of --U (a number computed by the caller, not text).
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
-                    const std::function<void(const std::string&)>& progress);
+                    const std::function<void(const std::string&)>& progress,
+                    std::optional<double> U_given = std::nullopt);
 
 /// The Floquet analysis with the step study N/2, N, 2N (N = --steps).
 periodic::HoverFloquet analyzeFloquet(OrbitRun& run, const PeriodicCliOptions& o,

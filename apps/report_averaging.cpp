@@ -30,11 +30,10 @@ OperatingPointAnalysis calcOperatingPointAnalysis(const FlapModel& model,
   smoothed.label = "first order, series (smoothed, paper's n; at the exact trim U)";
   smoothed.settings.method = averaging::AveragingMethod::Series;
   smoothed.settings.construction = averaging::SeriesConstruction::Smoothed;
-  smoothed.settings.construction_given = true;
   r.methods = {exact, one_sided, smoothed};
   int k = 0;
   for (auto& m : r.methods) {
-    m.settings.at = at;
+    m.settings.at = parseAssignments(at);
     // The smoothed series does not trim (docs/AVERAGING_HAWKMOTH.md: its Newton iteration
     // stalls, the smoothed double bracket is not the lift the model makes): it is evaluated at
     // the exact pullback's trim U, as `stability --method series --smoothing smoothed --U U`.

@@ -13,7 +13,7 @@ nlohmann::json calcHigherOrderSection(const FlapModel& model, const std::string&
   const auto t0 = std::chrono::steady_clock::now();
   averaging::HigherOrderSettings hs;
   hs.averaging.method = method;
-  hs.averaging.at = at;
+  hs.averaging.at = parseAssignments(at);
   hs.order = order;
   hs.operating_point = averaging::OperatingPointChoice::Paper;
   const averaging::HigherOrderStability h = averaging::calcHigherOrderStability(model, hs);

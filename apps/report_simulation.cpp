@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "apps/averaging_options.h"
 #include "averaging/adapter/averaged_flow.h"
 #include "averaging/adapter/simbody_system.h"
 #include "plugin/model_structure.h"
@@ -53,7 +54,7 @@ Eigen::VectorXd perturbTrim(const FlapModel& model, const averaging::AveragedTri
   dx = nlohmann::json::object();
   for (const auto& a :
        perturbation.empty() ? defaultPerturbation(model.getStructure()) : perturbation) {
-    const auto [name, value] = averaging::parseAssignment(a);
+    const auto [name, value] = parseAssignment(a);
     const int i = indexOf(trim.state_names, name);
     if (i < 0) throw std::invalid_argument("--perturb: unknown coordinate '" + name + "'");
     xbar[i] += value;

@@ -61,14 +61,13 @@ nlohmann::json makeSweepIdentity(const SweepPlan& plan) {
   const auto& s = plan.settings;
   j["method"] = averaging::toString(s.method);
   if (s.method == averaging::AveragingMethod::Series) {
-    const bool smoothed =
-        s.smoothing || std::string(plan.parameter->name) == "n" ||
-        (s.construction_given && s.construction == averaging::SeriesConstruction::Smoothed);
+    const bool smoothed = s.smoothing || std::string(plan.parameter->name) == "n" ||
+                          s.construction == averaging::SeriesConstruction::Smoothed;
     j["smoothing"] = smoothed ? "smoothed" : "one-sided";
     if (s.smoothing && std::string(plan.parameter->name) != "n") j["n"] = *s.smoothing;
   }
   if (s.U) j["U"] = *s.U;
-  if (!s.at.empty()) j["at"] = s.at;
+  if (!plan.at.empty()) j["at"] = plan.at;
   j["floquet"] = plan.floquet;
   // Through text and back, so that it compares equal to the same object read from a journal.
   return nlohmann::json::parse(j.dump());

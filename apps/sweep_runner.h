@@ -31,6 +31,7 @@ struct SweepPlan {
   double from = 0, to = 0;
   int steps = 0;
   averaging::AveragingSettings settings;  ///< base settings (n overridden when swept)
+  std::vector<std::string> at;            ///< --at as given: the identity keeps the user's text
   bool floquet = false;                   ///< also the hover orbit's Floquet exponents
   /// The "sweep" object of every line (makeSweepIdentity): what a resumed journal must match.
   nlohmann::json identity;

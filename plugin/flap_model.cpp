@@ -109,7 +109,7 @@ struct LinkTree {
 void checkFixedJointsExist(const ModelDescription& desc, const BuildOptions& options) {
   for (const auto& f : options.fixed_joints)
     if (!desc.findJoint(f))
-      throw ModelError(desc.file, "--fix " + quote(f), "no joint of that name in the model");
+      throw ModelError(desc.file, "fixed joint " + quote(f), "no joint of that name in the model");
 }
 
 LinkTree walkLinkTree(const ModelDescription& desc) {

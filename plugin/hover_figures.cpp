@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "plugin/mass_matrix.h"
 
@@ -89,6 +90,16 @@ HoverFigures calcHoverFigures(const FlapModel& model) {
 double calcFlapAmplitude(const HoverFigures& h, double U) {
   if (!h.available || !(h.I_F > 0) || !(h.omega > 0)) return 0.0;
   return std::abs(U) * h.num_actuated / (h.I_F * h.omega * h.omega);
+}
+
+}  // namespace flapbody
+
+namespace flapbody {
+
+void refuseBeyondFullTurn(double semi_amplitude,
+                          const std::function<std::string(double degrees)>& describe) {
+  if (semi_amplitude > kMaxFlapSemiAmplitude)
+    throw std::invalid_argument(describe(semi_amplitude * 180 / M_PI));
 }
 
 }  // namespace flapbody

@@ -17,6 +17,7 @@
 // and eta = alpha_m, summed over the wings. The lumped plate figures of docs/theory/MODEL.md §4.4
 // (I_x = m' I_21, I_y = m' (x0^3 + (1-x0)^3)/3 I_03, I_F = I_x sin^2 + I_z cos^2) are
 // reported beside it; for a generated model the two agree to rounding.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -74,5 +75,16 @@ double calcFlapAmplitude(const HoverFigures& h, double U);
 inline constexpr double kMaxFlapSemiAmplitude = 3.14159265358979323846;
 /// Above this one [rad] the two strokes overlap (over 90 deg each side): physically doubtful.
 inline constexpr double kDoubtfulFlapSemiAmplitude = 3.14159265358979323846 / 2;
+
+/// Why such an amplitude is refused, in the words every refusal uses.
+inline constexpr const char* kFullTurnReason =
+    "above 180 deg the stroke sweeps more than a full turn";
+
+/// The refusal of a flap semi-amplitude [rad] above kMaxFlapSemiAmplitude, for every layer that
+/// meets one (the eq.-19 amplitude of a trim, the U of an orbit, a simulation's --U): throws
+/// std::invalid_argument with describe(the semi-amplitude in degrees), the caller's words for
+/// where the amplitude came from (they include kFullTurnReason).
+void refuseBeyondFullTurn(double semi_amplitude,
+                          const std::function<std::string(double degrees)>& describe);
 
 }  // namespace flapbody

@@ -168,9 +168,9 @@ struct CycleAccumulator {
 };
 
 void checkSimulationOptions(const SimulationOptions& opt) {
-  if (!(opt.cycles > 0)) throw std::invalid_argument("--cycles must be > 0");
+  if (!(opt.cycles > 0)) throw std::invalid_argument("the number of cycles must be > 0");
   if (!(opt.accuracy > 0 && opt.accuracy < 1))
-    throw std::invalid_argument("--accuracy must lie in (0, 1)");
+    throw std::invalid_argument("the integrator accuracy must lie in (0, 1)");
   if (opt.samples_per_cycle < 4) throw std::invalid_argument("samples per cycle must be >= 4");
 }
 

@@ -14,18 +14,21 @@ namespace flapbody::averaging {
 FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingSettings& s) {
   FirstOrderOptions o;
   o.method = s.method;
-  if (s.method == AveragingMethod::Exact && (s.construction_given || s.smoothing))
+  if (s.method == AveragingMethod::Exact && (s.construction || s.smoothing))
     throw std::invalid_argument(
-        "--smoothing and --n apply to the series method only (the exact pullback uses the model "
-        "as simulated and has no smoothing parameter)");
-  o.construction = s.smoothing ? SeriesConstruction::Smoothed : s.construction;
-  if (s.smoothing && s.construction_given && s.construction == SeriesConstruction::OneSided)
-    throw std::invalid_argument("--n implies --smoothing smoothed, not one-sided");
+        "a series construction and a smoothing time n apply to the series method only (the exact "
+        "pullback uses the model as simulated and has no smoothing parameter)");
+  o.construction = s.smoothing ? SeriesConstruction::Smoothed
+                               : s.construction.value_or(SeriesConstruction::OneSided);
+  if (s.smoothing && s.construction == SeriesConstruction::OneSided)
+    throw std::invalid_argument(
+        "a smoothing time n implies the smoothed construction, not one-sided");
   if (o.construction == SeriesConstruction::Smoothed) {
     if (s.smoothing) {
       if (!(*s.smoothing > 0) || !std::isfinite(*s.smoothing))
-        throw std::invalid_argument("--n must be a positive number of seconds (got " +
-                                    formatNumber(*s.smoothing) + ")");
+        throw std::invalid_argument(
+            "the smoothing time n must be a positive number of seconds (got " +
+            formatNumber(*s.smoothing) + ")");
       o.smoothing = *s.smoothing;
     } else {
       o.smoothing = calcDefaultSmoothing(getScales(model).rate);
@@ -168,7 +171,7 @@ TrimOptions makeTrimOptions(AveragingMethod method) {
   return to;
 }
 
-/// Evaluation at a given amplitude: no trim, velocities zero (or as given by --at).
+/// Evaluation at a given amplitude: no trim, velocities zero (or as given in settings.at).
 void evaluateAtGivenU(const SwitchedMechanicalSystem& sys, const SimbodyScales& scales,
                       const LambdaOne& lambda, double U, AveragedTrim& out) {
   out.U = U;
@@ -245,12 +248,12 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
       OneSidedSeriesFields::makeControlDerivativeCache({out.operating_point.head(sys.nq)});
   out.options.pullback_control_cache = MechanicalPullbackSystem::makeControlCache();
   const HoverFigures h = calcHoverFigures(model);
-  if (!settings.U && h.flap_amplitude > kMaxFlapSemiAmplitude)
-    throw std::invalid_argument(
-        model.getDescription().file + ": carrying the weight needs a flap semi-amplitude of " +
-        formatNumber(h.flap_amplitude * 180 / M_PI) +
-        " deg by eq. 19 (above 180 deg the stroke sweeps more than a full turn): the wings "
-        "cannot hover this model");
+  if (!settings.U)
+    refuseBeyondFullTurn(h.flap_amplitude, [&](double degrees) {
+      return model.getDescription().file + ": carrying the weight needs a flap semi-amplitude of " +
+             formatNumber(degrees) + " deg by eq. 19 (" + kFullTurnReason +
+             "): the wings cannot hover this model";
+    });
   out.U_eq19 = h.U_trim_eq19;
   const double n_act = static_cast<double>(model.getActuated().size());
   long evaluations = 0;

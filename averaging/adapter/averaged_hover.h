@@ -6,18 +6,20 @@
 // `flapbody stability` are thin wrappers around these two calls.
 //
 //   AveragingSettings s;                 // method exact (default) or series + construction
+//   s.at = {{"body_pitch", 0.1}};        // the operating point's given coordinates [SI]
 //   AveragedTrim t = calcAveragedTrim(model, s);
 //     t.U (per actuated joint), t.U_eq19, t.state (the averaged equilibrium x*), t.trim.residual
 //   AveragedStability a = calcAveragedStability(model, s);   // trims first unless s.U is set
 //     a.stability.jacobian (A, A_error), a.stability.modes, a.symmetric (two-wing models)
 //
 // Trim solves Lambda_1(x*; U) = 0 for U and every free velocity with the positions given
-// (zero, or set by --at): the mean of s(t) b over a cycle is not zero where b = M^-1 B
+// (zero, or given in settings.at): the mean of s(t) b over a cycle is not zero where b = M^-1 B
 // switches with the wing pitch, so the averaged equilibrium has small mean velocities. Where
 // that leaves a residual and the model has flaps (the lift's moment about the centre of mass
 // of a hinge ahead of it), the trim is solved again with the bias tau_0 and the mean flap
 // angles as unknowns too, the way insects shift their stroke to put the lift over the centre
 // of mass; the result says so (moment_balanced, balance_note).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,9 +27,6 @@
 #include "averaging/adapter/simbody_system.h"
 #include "averaging/core/first_order_averaging.h"
 #include "averaging/core/stability.h"
-#include <functional>
-#include <string>
-
 #include "averaging/core/symmetric_coordinates.h"
 #include "averaging/core/trim.h"
 #include "plugin/flap_model.h"
@@ -36,10 +35,11 @@ namespace flapbody::averaging {
 
 struct AveragingSettings {
   AveragingMethod method = AveragingMethod::Exact;
-  SeriesConstruction construction = SeriesConstruction::OneSided;
-  bool construction_given = false;  ///< --smoothing given (an error with exact)
-  std::optional<double> smoothing;  ///< n [s]; implies the smoothed construction
-  std::vector<std::string> at;      ///< NAME=VALUE of the operating point
+  /// The series construction; unset: one-sided, or smoothed when a smoothing time is given.
+  /// Setting it with the exact method is an error (the exact pullback has no construction).
+  std::optional<SeriesConstruction> construction;
+  std::optional<double> smoothing;  ///< the smoothing time n [s]; implies the smoothed construction
+  CoordinateValues at;              ///< the operating point's given coordinates (others zero)
   std::optional<double> U;          ///< evaluate at this U per wing instead of trimming
   /// Told each stage of a long analysis (trim, Jacobian, term split), for progress on stderr.
   std::function<void(const std::string&)> progress;
@@ -48,8 +48,9 @@ struct AveragingSettings {
 /// Calls settings.progress with `stage` when one is set.
 void tellProgress(const AveragingSettings& settings, const std::string& stage);
 
-/// Validates the combination (n > 0, --smoothing only with series, ...) and returns the
-/// core options; throws std::invalid_argument with the offending option.
+/// Validates the combination (n > 0, a construction or smoothing time only with the series
+/// method, a smoothing time only with the smoothed construction) and returns the core options;
+/// throws std::invalid_argument naming the offending setting.
 FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingSettings& s);
 
 /// The periodic input of the model's stroke with amplitude U per actuated joint.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -12,44 +11,27 @@
 
 namespace flapbody::averaging {
 
-OperatingPointChoice parseOperatingPointChoice(const std::string& name) {
-  if (name == "paper") return OperatingPointChoice::Paper;
-  if (name == "symmetric") return OperatingPointChoice::Symmetric;
-  throw std::invalid_argument("--operating-point must be paper or symmetric (got '" + name + "')");
-}
-
 std::string toString(OperatingPointChoice choice) {
   return choice == OperatingPointChoice::Paper ? "paper" : "symmetric";
 }
 
 namespace {
 
-std::string exactNumber(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-std::string nameOf(const std::string& assignment) {
-  return assignment.substr(0, assignment.find('='));
-}
-
 void requireFreeFlaps(const SwitchedMechanicalSystem& sys, const AveragingSettings& s) {
-  for (const auto& a : s.at)
+  for (const auto& [name, value] : s.at)
     for (int k : sys.switch_u)
-      if (nameOf(a) == sys.names[k])
-        throw std::invalid_argument(
-            "--at " + a +
-            ": the flap positions are set by --operating-point symmetric "
-            "(phi_bar = -epsilon); use --operating-point paper to set them");
+      if (name == sys.names[k])
+        throw CoordinateError(CoordinateError::Kind::Fixed, name, sys.names,
+                              "operating point coordinate '" + name +
+                                  "': the flap positions are set by the symmetric operating "
+                                  "point (phi_bar = -epsilon); give them at the paper point");
 }
 
 // The symmetric hover: the paper point's state with the flap positions at -epsilon_k,
 // epsilon_k = |b_k(x)| max |S(t)| at that point (a fixed point: b depends on the flap angle).
 Eigen::VectorXd calcSymmetricState(const FlapModel& model, const SwitchedMechanicalSystem& sys,
                                    const AveragingSettings& s, const AveragedTrim& paper,
-                                   std::vector<std::pair<std::string, double>>& positions) {
+                                   CoordinateValues& positions) {
   requireFreeFlaps(sys, s);
   const double amplitude = calcSecondPrimitiveAmplitude(makeInput(model, paper));
   Eigen::VectorXd x = paper.state;
@@ -69,8 +51,9 @@ Eigen::VectorXd calcSymmetricState(const FlapModel& model, const SwitchedMechani
       return x;
     }
   }
-  throw std::runtime_error("--operating-point symmetric: phi_bar = -epsilon did not converge in " +
-                           std::to_string(kMaxIterations) + " iterations");
+  throw std::runtime_error(
+      "the symmetric operating point: phi_bar = -epsilon did not converge in " +
+      std::to_string(kMaxIterations) + " iterations");
 }
 
 /// The balance row's root near the first-order trim U_1 when the secant iteration missed it:
@@ -314,16 +297,16 @@ void analyzeCumulativeJacobians(const FlapModel& model, const SwitchedMechanical
 
 }  // namespace
 
-std::vector<std::string> findSymmetricOperatingPoint(
-    const FlapModel& model, const AveragingSettings& settings, double& U,
-    std::vector<std::pair<std::string, double>>* positions) {
+CoordinateValues findSymmetricOperatingPoint(const FlapModel& model,
+                                             const AveragingSettings& settings, double& U,
+                                             CoordinateValues* positions) {
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
   requireFreeFlaps(sys, settings);
   const AveragedTrim paper = calcAveragedTrim(model, settings);
-  std::vector<std::pair<std::string, double>> p;
+  CoordinateValues p;
   calcSymmetricState(model, sys, settings, paper, p);
-  std::vector<std::string> at = settings.at;
-  for (const auto& [name, value] : p) at.push_back(name + "=" + exactNumber(value));
+  CoordinateValues at = settings.at;
+  at.insert(at.end(), p.begin(), p.end());
   if (positions) *positions = p;
   U = paper.U;
   return at;
@@ -333,7 +316,8 @@ namespace {
 
 void requireOrder(int order) {
   if (order < 1 || order > 3)
-    throw std::invalid_argument("--order must be 1, 2 or 3 (got " + std::to_string(order) + ")");
+    throw std::invalid_argument("the averaging order must be 1, 2 or 3 (got " +
+                                std::to_string(order) + ")");
 }
 
 /// What every order at one operating point shares: the first-order trim, the point, the

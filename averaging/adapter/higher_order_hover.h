@@ -10,8 +10,8 @@
 //     h.analysis.jacobian[k] (D Lambda_(k+1)), h.stability (A_2nd = D(Lambda_1 + Lambda_2)),
 //     h.symmetric (the paper's 6 coordinates), h.analysis.magnus_condition
 //
-// Operating points (docs/theory/AVERAGING.md §6.6): `paper` = all positions 0 (and --at), the
-// paper's choice: the averaged state at t = 0 of the orbit whose flap angle is zero at t = 0
+// Operating points (docs/theory/AVERAGING.md §6.6): `paper` = all positions 0 (and settings.at),
+// the paper's choice: the averaged state at t = 0 of the orbit whose flap angle is zero at t = 0
 // (mean +epsilon); `symmetric` = the flap positions at phi_bar = -epsilon_k
 // (epsilon_k = U |b_phi_k| / omega^2, the flap excursion at that point and the paper point's
 // trim U: a fixed point, iterated), the symmetric hover. It is not an equilibrium of the
@@ -42,8 +42,7 @@
 namespace flapbody::averaging {
 
 enum class OperatingPointChoice { Paper, Symmetric };
-/// "paper" | "symmetric"; std::invalid_argument otherwise.
-OperatingPointChoice parseOperatingPointChoice(const std::string& name);
+/// "paper" | "symmetric" (the JSON's operating_point_choice).
 std::string toString(OperatingPointChoice choice);
 
 struct HigherOrderSettings {
@@ -57,7 +56,7 @@ struct HigherOrderStability {
   int order = 2;
   OperatingPointChoice operating_point = OperatingPointChoice::Paper;
   /// The flap positions set for the symmetric operating point (-epsilon_k), by name.
-  std::vector<std::pair<std::string, double>> operating_point_positions;
+  CoordinateValues operating_point_positions;
   AveragedTrim first_order_trim;  ///< the first-order trim at the same positions
   AveragedTrim trim;              ///< the order-k trim (or the given U): state, U, residual
   bool trimmed = true;
@@ -85,16 +84,18 @@ struct HigherOrderStability {
   long system_evaluations = 0;
 };
 
-/// The symmetric operating point for the given settings: settings.at plus "FLAP=-epsilon_k" for
+/// The symmetric operating point for the given settings: settings.at plus (FLAP, -epsilon_k) for
 /// every switching wing, epsilon_k = |b_k| max |S(t)| at that point and the paper point's trim
 /// U (returned in U), usable as AveragingSettings::at with AveragingSettings::U = U at any
-/// order. positions receives the flap names and values.
-std::vector<std::string> findSymmetricOperatingPoint(
-    const FlapModel& model, const AveragingSettings& settings, double& U,
-    std::vector<std::pair<std::string, double>>* positions = nullptr);
+/// order. positions receives the flap names and values. settings.at must not give a flap
+/// position (the symmetric point sets them): CoordinateError of kind Fixed names it.
+CoordinateValues findSymmetricOperatingPoint(const FlapModel& model,
+                                             const AveragingSettings& settings, double& U,
+                                             CoordinateValues* positions = nullptr);
 
-/// Throws std::invalid_argument for bad settings (order outside 1-3, --smoothing with --method
-/// exact, ...), TrimError when a trim does not converge.
+/// Throws std::invalid_argument for bad settings (order outside 1-3, a smoothing construction
+/// with the exact method, ...), CoordinateError for a flap position in settings.at at the
+/// symmetric point, TrimError when a trim does not converge.
 HigherOrderStability calcHigherOrderStability(const FlapModel& model,
                                               const HigherOrderSettings& settings);
 

@@ -91,35 +91,10 @@ int findCoordinate(const SwitchedMechanicalSystem& sys, const std::string& name)
   throw std::invalid_argument("unknown coordinate '" + name + "' (the state is: " + all + ")");
 }
 
-std::pair<std::string, double> parseAssignment(const std::string& text) {
-  const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument("'" + text + "' is not NAME=VALUE");
-  const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
-  double v = 0;
-  size_t used = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size() || !std::isfinite(v))
-    throw std::invalid_argument("'" + text + "': the value '" + value +
-                                "' is not a finite number (SI units: rad, m, rad/s, m/s)");
-  return {name, v};
-}
-
-Eigen::VectorXd getOperatingPoint(const SwitchedMechanicalSystem& sys,
-                                  const std::vector<std::string>& at) {
+Eigen::VectorXd getOperatingPoint(const SwitchedMechanicalSystem& sys, const CoordinateValues& at) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(sys.size());
-  std::set<std::string> given;
-  for (const std::string& a : at) {
-    const auto [name, value] = parseAssignment(a);
-    const int i = findCoordinate(sys, name);
-    if (!given.insert(name).second)
-      throw std::invalid_argument("coordinate '" + name + "' is set twice");
-    x[i] = value;
-  }
+  const std::vector<int> index = resolveCoordinates(at, sys.names, "operating point");
+  for (size_t k = 0; k < at.size(); ++k) x[index[k]] = at[k].second;
   return x;
 }
 

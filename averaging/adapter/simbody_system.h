@@ -2,7 +2,7 @@
 // The Simbody adapter: a built FlapModel as the switched control-affine mechanical system of
 // averaging/core/switched_mechanical_system.h (docs/theory/AVERAGING.md §2,
 // paper eq. 6):
-//   x = [free q; free u] in FlapModel::getStateNames() order (locked, --fix'ed and prescribed
+//   x = [free q; free u] in FlapModel::getStateNames() order (locked, fixed and prescribed
 //       coordinates, the wing pitch of schedule="reversal" among them, are not states),
 //   f(x, sigma, tau, speed model) = [q-dot; u-dot] after realize(Acceleration), with each
 //       switched wing's stroke branch forced to sigma (eta = alpha_m for +1, pi - alpha_m for
@@ -11,7 +11,7 @@
 //   so that Z(x) = f(x, sigma, 0) and Y(x) = f(x, sigma, 1) - f(x, sigma, 0) exactly: the
 //   generalized force enters the dynamics linearly.
 // Switches (switch_u): one per wing with schedule="reversal" whose flap joint is free (a wing
-// whose flap joint is locked by --fix is skipped; schedule="free" wings have no switch), in
+// whose flap joint is held fixed is skipped; schedule="free" wings have no switch), in
 // wing order, the index of its flap rate in the free u. Wings without a switch keep their
 // stroke branch (the default +1) and the physical |v_p| under the Branch speed model.
 //
@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "averaging/core/switched_mechanical_system.h"
+#include "plugin/coordinate_values.h"
 #include "plugin/flap_model.h"
 
 namespace flapbody::averaging {
@@ -70,16 +71,12 @@ SimbodyScales getScales(const FlapModel& model, const SimbodySystemOptions& opti
 /// Index in x of a coordinate name; throws std::invalid_argument listing the names.
 int findCoordinate(const SwitchedMechanicalSystem& sys, const std::string& name);
 
-/// "NAME=VALUE" (as given to --at; VALUE in SI units: rad, m, rad/s, m/s) -> (NAME, VALUE).
-/// Throws std::invalid_argument for a missing '=', an empty name or a value that is not a
-/// finite number.
-std::pair<std::string, double> parseAssignment(const std::string& text);
-
 /// The operating point: the zero state (all positions and velocities zero: the paper's
-/// choice), with the coordinates named in `at` ("NAME=VALUE", any coordinate of sys.names,
-/// positions or velocities) set. Throws std::invalid_argument for an unknown name (listing
-/// the names), a malformed assignment, or a name given twice.
+/// choice), with the coordinates given in `at` set (any coordinate of sys.names, positions or
+/// velocities, SI units). Throws CoordinateError (plugin/coordinate_values.h) naming the
+/// "operating point coordinate" for an unknown name (listing the names), a name given twice or
+/// a value that is not finite.
 Eigen::VectorXd getOperatingPoint(const SwitchedMechanicalSystem& sys,
-                                  const std::vector<std::string>& at = {});
+                                  const CoordinateValues& at = {});
 
 }  // namespace flapbody::averaging

@@ -64,12 +64,11 @@ double chooseAmplitudeGuess(const FlapPeriodMap& map, const FlapModel& model,
   if (trimmed && !(U_guess > 0))
     throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
                                 formatShort(h.U_trim_eq19) + " N m): give --U or a guess");
-  if (calcFlapAmplitude(h, U_guess) > kMaxFlapSemiAmplitude)
-    throw std::invalid_argument(
-        model.getDescription().file + ": U = " + formatShort(U_guess) +
-        " N m needs a flap semi-amplitude of " +
-        formatShort(calcFlapAmplitude(h, U_guess) * 180 / M_PI) +
-        " deg (above 180 deg the stroke sweeps more than a full turn): no periodic hover");
+  refuseBeyondFullTurn(calcFlapAmplitude(h, U_guess), [&](double degrees) {
+    return model.getDescription().file + ": U = " + formatShort(U_guess) +
+           " N m needs a flap semi-amplitude of " + formatShort(degrees) + " deg (" +
+           kFullTurnReason + "): no periodic hover";
+  });
   return U_guess;
 }
 
@@ -78,15 +77,8 @@ Eigen::VectorXd makeInitialGuess(const FlapModel& model, const HoverOrbitOptions
                                  const std::vector<std::string>& names, double U_guess) {
   if (o.progress) o.progress("orbit: settling the forced motion on its periodic response");
   Eigen::VectorXd guess = makeGuessState(model, U_guess, o.settle_periods);
-  for (const auto& [name, value] : o.initial) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) {
-      std::string all;
-      for (const auto& s : names) all += (all.empty() ? "" : ", ") + s;
-      throw std::invalid_argument("unknown coordinate '" + name + "' (the state is: " + all + ")");
-    }
-    guess[it - names.begin()] = value;
-  }
+  const std::vector<int> index = resolveCoordinates(o.initial, names, "initial guess");
+  for (size_t k = 0; k < o.initial.size(); ++k) guess[index[k]] = o.initial[k].second;
   return guess;
 }
 

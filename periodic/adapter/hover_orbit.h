@@ -15,8 +15,8 @@
 // default eq. 19 of plugin/hover_figures.h), each actuated flap at phi(0) = -U b_phi / omega^2 with
 // every velocity zero, then settled on its periodic flap by simulated periods (plugin
 // settleOnPeriodicFlap: the flap re-centred on its cycle mean, the body kept at rest), then the
-// NAME=VALUE guesses. Models without a cyclic coordinate (a forced pendulum) have no drift
-// condition: U is the given or the model's amplitude and only periodicity is solved.
+// guesses given by coordinate name. Models without a cyclic coordinate (a forced pendulum) have no
+// drift condition: U is the given or the model's amplitude and only periodicity is solved.
 //
 //   HoverOrbitOptions o;  o.U_guess = averaged_trim.U;  o.threads = 2;
 //   FlapPeriodMap map(FlapVectorField(model), {.steps_per_period = 200, .threads = 2});
@@ -37,15 +37,16 @@
 #include "periodic/adapter/flap_period_map.h"
 #include "periodic/adapter/orbit_structure.h"
 #include "periodic/core/shooting.h"
+#include "plugin/coordinate_values.h"
 
 namespace flapbody::periodic {
 
 struct HoverOrbitOptions {
   std::optional<double> U;        ///< fixed U per actuated joint: no trim
   std::optional<double> U_guess;  ///< initial U of the trim (default: eq. 19)
-  /// Guesses for the state at t = 0, (name, value) in SI units; a cyclic coordinate's value
+  /// Guesses for the state at t = 0 by coordinate name, SI units; a cyclic coordinate's value
   /// places the orbit.
-  std::vector<std::pair<std::string, double>> initial;
+  CoordinateValues initial;
   double accuracy = 1e-10;   ///< scaled residual tolerance
   bool use_symmetry = true;  ///< solve in the symmetric subspace when the model is symmetric
   int settle_periods = 12;   ///< at most this many settling periods for the guess
@@ -76,8 +77,9 @@ struct HoverOrbit {
 };
 
 /// Solves for the orbit (file comment). Throws ShootingError on non-convergence,
-/// std::invalid_argument for an unknown NAME in `initial` (listing the names) or a model
-/// without actuated joints, SwitchedFlowError from a failed period (chatter, non-finite).
+/// CoordinateError for a name in `initial` that the state does not have (listing the names), a
+/// name given twice or a value that is not finite, std::invalid_argument for a model without
+/// actuated joints, SwitchedFlowError from a failed period (chatter, non-finite).
 HoverOrbit solveHoverOrbit(FlapPeriodMap& map, const HoverOrbitOptions& options = {});
 
 /// Mean and amplitude ((max + min) / 2, (max - min) / 2) of coordinate i over samples.

@@ -471,9 +471,7 @@ KapitzaResult kapitzaAt(const Kapitza& k, double U, AveragingMethod method, bool
   AveragingSettings s;
   s.method = method;
   s.U = sine ? 0.0 : U;
-  char pi[64];
-  std::snprintf(pi, sizeof pi, "hinge=%.17g", theta);  // std::to_string: 6 decimals, not pi
-  s.at = {pi};
+  s.at = {{"hinge", theta}};
   const AveragedStability a = calcAveragedStability(model, s);
   const auto& names = a.trim.state_names;
   const int th = indexOf(names, "hinge"), thd = indexOf(names, "hinge_dot");
@@ -560,3 +558,72 @@ TEST(averaged_hover, KapitzaSineInputGivesTheSameAveragedSystem) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- the typed operating point
+
+// A given position is a number from the caller to the trim: one that needs all 17 digits (the
+// double after 0.01) is the trim's position bit for bit, and the trim holds it there.
+TEST(averaged_hover, GivenPositionReachesTheTrimExactly) {
+  const double heave = std::nextafter(0.01, 1.0);
+  AveragingSettings s;
+  s.method = AveragingMethod::Series;
+  s.at = {{"heave", heave}};
+  const AveragedTrim t = calcAveragedTrim(hawkmoth(), s);
+  const int i = indexOf(t.state_names, "heave");
+  ASSERT_GE(i, 0);
+  EXPECT_EQ(t.operating_point[i], heave);
+  EXPECT_EQ(t.state[i], heave);
+}
+
+// A coordinate the model does not have is refused before any averaging, by a CoordinateError
+// that names it as the operating point's and lists the state.
+TEST(averaged_hover, UnknownOperatingPointCoordinateIsNamed) {
+  AveragingSettings s;
+  s.at = {{"body_pitch", 0.1}, {"nosuch", 1.0}};
+  try {
+    calcAveragedTrim(hawkmoth(), s);
+    ADD_FAILURE() << "an unknown coordinate was accepted";
+  } catch (const CoordinateError& e) {
+    EXPECT_EQ(e.getKind(), CoordinateError::Kind::Unknown);
+    EXPECT_EQ(e.getCoordinate(), "nosuch");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("operating point coordinate 'nosuch'"), std::string::npos) << what;
+    EXPECT_NE(what.find("heave"), std::string::npos) << what;
+    EXPECT_EQ(what.find("--at"), std::string::npos) << what;
+  }
+}
+
+// The series settings are checked in the library's words (the command line words its flags).
+TEST(averaged_hover, SeriesSettingsAreCheckedInTheLibrarysWords) {
+  auto message = [](const AveragingSettings& s) {
+    try {
+      makeFirstOrderOptions(hawkmoth(), s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  AveragingSettings exact;
+  exact.construction = SeriesConstruction::Smoothed;
+  EXPECT_NE(message(exact).find("series method only"), std::string::npos) << message(exact);
+  AveragingSettings one_sided;
+  one_sided.method = AveragingMethod::Series;
+  one_sided.construction = SeriesConstruction::OneSided;
+  one_sided.smoothing = 0.01;
+  EXPECT_NE(message(one_sided).find("not one-sided"), std::string::npos) << message(one_sided);
+  AveragingSettings negative;
+  negative.method = AveragingMethod::Series;
+  negative.smoothing = -1;
+  EXPECT_NE(message(negative).find("smoothing time n must be a positive"), std::string::npos)
+      << message(negative);
+  for (const auto& s : {exact, one_sided, negative})
+    EXPECT_EQ(message(s).find("--"), std::string::npos) << message(s);
+  // Unset: one-sided, or smoothed when a smoothing time is given.
+  AveragingSettings series;
+  series.method = AveragingMethod::Series;
+  EXPECT_EQ(makeFirstOrderOptions(hawkmoth(), series).construction, SeriesConstruction::OneSided);
+  series.smoothing = 0.02;
+  const FirstOrderOptions smoothed = makeFirstOrderOptions(hawkmoth(), series);
+  EXPECT_EQ(smoothed.construction, SeriesConstruction::Smoothed);
+  EXPECT_EQ(smoothed.smoothing, 0.02);
+}

@@ -191,9 +191,8 @@ TEST(HigherOrderHover, BadSettingsAreRejected) {
   s.averaging.smoothing = 18.5;
   try {
     calcHigherOrderStability(hawkmoth(), s);
-    ADD_FAILURE() << "exact with --n accepted";
+    ADD_FAILURE() << "exact with a smoothing time accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--n"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("smoothing time n"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(parseOperatingPointChoice("middle"), std::invalid_argument);
 }

@@ -475,29 +475,36 @@ TEST_F(HawkmothSystem, EvaluateCost) {
 
 TEST_F(HawkmothSystem, OperatingPoint) {
   EXPECT_EQ(getOperatingPoint(sys()), Eigen::VectorXd::Zero(sys().size()));
-  const Eigen::VectorXd x = getOperatingPoint(sys(), {"flap_left=-0.5", "heave_dot=2e-3"});
+  const Eigen::VectorXd x = getOperatingPoint(sys(), {{"flap_left", -0.5}, {"heave_dot", 2e-3}});
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(sys().size());
   expected[at("flap_left")] = -0.5;
   expected[at("heave_dot")] = 2e-3;
   EXPECT_EQ(x, expected);
-  try {
-    getOperatingPoint(sys(), {"flap=0.1"});
+  // Each refusal is a CoordinateError of its kind that names the coordinate as the operating
+  // point's; an unknown one lists the state.
+  auto refusal = [&](const CoordinateValues& at) {
+    try {
+      getOperatingPoint(sys(), at);
+    } catch (const CoordinateError& e) {
+      return std::make_pair(e.getKind(), std::string(e.what()));
+    }
     ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'flap'"), std::string::npos) << what;
-    for (const auto& n : sys().names) EXPECT_NE(what.find(n), std::string::npos) << what;
-  }
+    return std::make_pair(CoordinateError::Kind::Fixed, std::string());
+  };
+  const auto [unknown, what] = refusal({{"flap", 0.1}});
+  EXPECT_EQ(unknown, CoordinateError::Kind::Unknown);
+  EXPECT_NE(what.find("operating point coordinate 'flap'"), std::string::npos) << what;
+  for (const auto& n : sys().names) EXPECT_NE(what.find(n), std::string::npos) << what;
   // The locked pitch is not a coordinate.
-  EXPECT_THROW(getOperatingPoint(sys(), {"wing_pitch_left=0.1"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"flap_left"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"=1"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"flap_left=abc"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"flap_left=1x"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"flap_left=inf"}), std::invalid_argument);
-  EXPECT_THROW(getOperatingPoint(sys(), {"flap_left=1", "flap_left=2"}), std::invalid_argument);
-  EXPECT_EQ(parseAssignment("body_pitch=-1.5e-1"),
-            std::make_pair(std::string("body_pitch"), -0.15));
+  EXPECT_EQ(refusal({{"wing_pitch_left", 0.1}}).first, CoordinateError::Kind::Unknown);
+  const auto [twice, twice_what] = refusal({{"flap_left", 1}, {"flap_left", 2}});
+  EXPECT_EQ(twice, CoordinateError::Kind::GivenTwice);
+  EXPECT_NE(twice_what.find("'flap_left'"), std::string::npos) << twice_what;
+  const auto [infinite, infinite_what] = refusal({{"flap_left", INFINITY}});
+  EXPECT_EQ(infinite, CoordinateError::Kind::NotFinite);
+  EXPECT_NE(infinite_what.find("'flap_left'"), std::string::npos) << infinite_what;
+  EXPECT_NE(infinite_what.find("inf"), std::string::npos) << infinite_what;
+  EXPECT_EQ(refusal({{"flap_left", NAN}}).first, CoordinateError::Kind::NotFinite);
 }
 
 // ---------------------------------------------------------------- plugin speed model

@@ -50,7 +50,7 @@ FlapModel load(const std::string& relative) {
 TEST(structure_models, KapitzaAveragedStiffnessIsTheClosedForm) {
   const FlapModel model = load("urdf/examples/kapitza_slider_pendulum.urdf");
   fa::AveragingSettings s;  // no lift: U is the model's amplitude, the velocities are solved
-  s.at = {"swing=3.141592653589793"};
+  s.at = {{"swing", M_PI}};
   const fa::AveragedStability a = fa::calcAveragedStability(model, s);
   const double M_t = kCartMass + kArmMass, m = kArmMass, l = kArmLength;
   const double I_o = kArmIyy + m * l * l, omega = 2 * kPi * kFrequency;
@@ -73,7 +73,7 @@ TEST(structure_models, KapitzaAveragedStiffnessIsTheClosedForm) {
 TEST(structure_models, KapitzaUprightOscillatorIsMarginalWithFiniteErrors) {
   const FlapModel model = load("urdf/examples/kapitza_slider_pendulum.urdf");
   fa::AveragingSettings s;
-  s.at = {"swing=3.141592653589793"};
+  s.at = {{"swing", M_PI}};
   const fa::AveragedStability a = fa::calcAveragedStability(model, s);
   const int th = model.findStateIndex("swing"), th_dot = model.findStateIndex("swing_dot");
   const double stiffness = a.stability.jacobian.value(th_dot, th);
