@@ -6,6 +6,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/number_format.h"
 #include "averaging/adapter/averaged_hover.h"
 #include "averaging/adapter/mirror_coordinates.h"
 #include "averaging/core/symmetric_coordinates.h"
@@ -23,6 +24,16 @@ void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
   sub->add_option("--steps", o.steps, "RK4 steps per period (default 200)");
   sub->add_option("--threads", o.threads, "threads for the period runs (default 2)");
   sub->add_flag("--json", o.json, "print JSON");
+}
+
+void checkInitialU(const FlapModel& model, const periodic::HoverOrbitOptions& ho) {
+  // The orbit refuses the same start in its own words (HoverOrbitOptions::U_guess).
+  if (ho.U || !ho.U_guess || *ho.U_guess > 0 || model.getActuated().empty()) return;
+  const double eq19 = calcHoverFigures(model).U_trim_eq19;
+  if (!(eq19 > 0)) return;  // no lift: the orbit is not trimmed and needs no initial U
+  if (periodic::detectOrbitStructure(periodic::FlapVectorField(model)).cyclic.empty()) return;
+  throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
+                              formatNumber(eq19, 3) + " N m): give --U or a guess");
 }
 
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
@@ -86,6 +97,7 @@ OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
       }
     }
   }
+  checkInitialU(model, ho);
   try {
     run.orbit = periodic::solveHoverOrbit(*run.map, ho);
   } catch (const CoordinateError& e) {

@@ -43,6 +43,10 @@ struct OrbitRun {
   std::string U_guess_source;  ///< "given", "averaged trim (series)", "eq. 19", "model"
 };
 
+/// Refuses, in the command line's words, an initial U of the hover trim that is not positive
+/// (a non-positive ho.U_guess where the orbit would trim U).
+void checkInitialU(const FlapModel& model, const periodic::HoverOrbitOptions& ho);
+
 /// Validates the options (std::invalid_argument naming the option and value) and solves the
 /// orbit of `model`. ShootingError propagates with the last residual. U_given: the fixed U per
 /// actuated joint instead of --U (a number computed by the caller, not text).

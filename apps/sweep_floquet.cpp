@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "apps/periodic_options.h"
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
 
@@ -25,6 +26,7 @@ nlohmann::json calcSweepFloquet(const FlapModel& model, double U_guess) {
     periodic::FlapPeriodMap map{periodic::FlapVectorField(model)};
     periodic::HoverOrbitOptions oo;
     oo.U_guess = U_guess;
+    checkInitialU(model, oo);
     const periodic::HoverOrbit orbit = periodic::solveHoverOrbit(map, oo);
     const periodic::HoverFloquet f = periodic::analyzeHoverFloquet(map, orbit);
     const auto& a = f.analysis;

@@ -63,7 +63,8 @@ double chooseAmplitudeGuess(const FlapPeriodMap& map, const FlapModel& model,
     U_guess = map.getAmplitude();
   if (trimmed && !(U_guess > 0))
     throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
-                                formatShort(h.U_trim_eq19) + " N m): give --U or a guess");
+                                formatShort(h.U_trim_eq19) +
+                                " N m): give a fixed U or a positive U_guess");
   refuseBeyondFullTurn(calcFlapAmplitude(h, U_guess), [&](double degrees) {
     return model.getDescription().file + ": U = " + formatShort(U_guess) +
            " N m needs a flap semi-amplitude of " + formatShort(degrees) + " deg (" +

@@ -170,6 +170,23 @@ TEST(averaging_cli, BadInputUnknownCoordinateInAtListsTheNames) {
   expectRejected(r, {"no_such_joint", "heave", "body_pitch", "flap_left", "flap_right"});
 }
 
+// The analyses refuse --at's coordinates in their own words (operating point coordinate 'x');
+// the command line names its flag and quotes the entry as the user typed it.
+TEST(averaging_cli, BadInputAtIsRefusedInTheFlagsWords) {
+  const RunResult twice =
+      runFlapbody("trim " + quoteShell(kHawkmoth) + " --at flap_left=1 --at flap_left=2", "twice");
+  expectRejected(twice, {"coordinate 'flap_left' is set twice"});
+  EXPECT_EQ(twice.err.find("operating point coordinate"), std::string::npos) << twice.err;
+  const RunResult unknown =
+      runFlapbody("stability " + quoteShell(kHawkmoth) + " --at nosuch=1", "unknown");
+  expectRejected(unknown, {"--at: unknown coordinate 'nosuch' (the state is: heave,"});
+  const RunResult flap = runFlapbody(
+      "stability " + quoteShell(kHawkmoth) + " --operating-point symmetric --at flap_left=1e-1",
+      "flap");
+  expectRejected(flap, {"--at flap_left=1e-1: the flap positions are set by --operating-point "
+                        "symmetric"});
+}
+
 TEST(averaging_cli, BadInputFourthOrderIsRejected) {
   const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) + " --order 4");
   expectRejected(r, {"--order", "4"});

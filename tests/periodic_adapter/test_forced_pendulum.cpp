@@ -220,5 +220,32 @@ TEST_F(ForcedPendulum, UprightOrbitHyperbolicAndPerturbationGrowth) {
   EXPECT_NEAR(growth, lead.modulus, 3 * lead.error + 5e-4 * lead.modulus);
 }
 
+// A guess for a coordinate the state does not have is refused by a CoordinateError that names
+// it as the initial guess's and lists the state; so is a coordinate guessed twice.
+TEST_F(ForcedPendulum, UnknownGuessCoordinateIsNamed) {
+  FlapPeriodMap map{FlapVectorField(*model_), PeriodMapOptions{}};
+  HoverOrbitOptions o;
+  o.settle_periods = 0;
+  o.initial = {{"swing", 0.1}, {"swng", 0.2}};
+  try {
+    solveHoverOrbit(map, o);
+    ADD_FAILURE() << "an unknown coordinate was accepted";
+  } catch (const CoordinateError& e) {
+    EXPECT_EQ(e.getKind(), CoordinateError::Kind::Unknown);
+    EXPECT_EQ(e.getCoordinate(), "swng");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("initial guess coordinate 'swng'"), std::string::npos) << what;
+    EXPECT_NE(what.find("swing_dot"), std::string::npos) << what;
+  }
+  o.initial = {{"swing", 0.1}, {"swing", 0.2}};
+  try {
+    solveHoverOrbit(map, o);
+    ADD_FAILURE() << "a coordinate guessed twice was accepted";
+  } catch (const CoordinateError& e) {
+    EXPECT_EQ(e.getKind(), CoordinateError::Kind::GivenTwice);
+    EXPECT_EQ(e.getCoordinate(), "swing");
+  }
+}
+
 }  // namespace
 }  // namespace flapbody::periodic
