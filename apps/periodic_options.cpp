@@ -1,11 +1,13 @@
 #include "apps/periodic_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
 #include "apps/floquet_symmetric.h"
+#include "apps/number_format.h"
 #include "averaging/adapter/averaged_hover.h"
 #include "averaging/adapter/mirror_coordinates.h"
 #include "averaging/core/symmetric_coordinates.h"
@@ -25,8 +27,19 @@ void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o) {
   sub->add_flag("--json", o.json, "print JSON");
 }
 
+void checkInitialU(const FlapModel& model, const periodic::HoverOrbitOptions& ho) {
+  // The orbit refuses the same start in its own words (HoverOrbitOptions::U_guess).
+  if (ho.U || !ho.U_guess || *ho.U_guess > 0 || model.getActuated().empty()) return;
+  const double eq19 = calcHoverFigures(model).U_trim_eq19;
+  if (!(eq19 > 0)) return;  // no lift: the orbit is not trimmed and needs no initial U
+  if (periodic::detectOrbitStructure(periodic::FlapVectorField(model)).cyclic.empty()) return;
+  throw std::invalid_argument("no positive initial U for the hover trim (eq. 19 gives " +
+                              formatNumber(eq19, 3) + " N m): give --U or a guess");
+}
+
 OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
-                    const std::function<void(const std::string&)>& progress) {
+                    const std::function<void(const std::string&)>& progress,
+                    std::optional<double> U_given) {
   if (!(o.accuracy > 0 && o.accuracy < 1))
     throw std::invalid_argument("--accuracy " + formatNumber(o.accuracy) + ": must lie in (0, 1)");
   if (o.steps < 8)
@@ -38,14 +51,24 @@ OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
   ho.accuracy = o.accuracy;
   ho.progress = progress;
   for (const std::string& a : o.at) {
+    std::pair<std::string, double> guess;
     try {
-      ho.initial.push_back(averaging::parseAssignment(a));
+      guess = parseAssignment(a);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--at: ") + e.what());
     }
+    // --at given twice for one coordinate: the last one counts.
+    auto& initial = ho.initial;
+    initial.erase(std::remove_if(initial.begin(), initial.end(),
+                                 [&](const auto& g) { return g.first == guess.first; }),
+                  initial.end());
+    initial.push_back(guess);
   }
   OrbitRun run;
-  if (!o.U.empty()) {
+  if (U_given) {
+    ho.U = *U_given;
+    run.U_guess_source = "given";
+  } else if (!o.U.empty()) {
     double U = 0;
     if (parseAmplitude(o.U, U)) U = calcHoverFigures(model).U_trim_eq19;
     if (!std::isfinite(U)) throw std::invalid_argument("--U " + o.U + ": not a finite number");
@@ -75,12 +98,11 @@ OrbitRun solveOrbit(const FlapModel& model, const PeriodicCliOptions& o,
       }
     }
   }
+  checkInitialU(model, ho);
   try {
     run.orbit = periodic::solveHoverOrbit(*run.map, ho);
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (what.rfind("unknown coordinate", 0) == 0) throw std::invalid_argument("--at: " + what);
-    throw;
+  } catch (const CoordinateError& e) {
+    throw std::invalid_argument(describeAtError(e, o.at));
   }
   return run;
 }

@@ -13,7 +13,7 @@ HigherOrderSections calcHigherOrderSections(const FlapModel& model, const std::s
   const auto t0 = std::chrono::steady_clock::now();
   averaging::HigherOrderSettings hs;
   hs.averaging.method = method;
-  hs.averaging.at = at;
+  hs.averaging.at = parseAssignments(at);
   hs.operating_point = averaging::OperatingPointChoice::Paper;
   HigherOrderSections s;
   for (const averaging::HigherOrderAtOrder& h :
