@@ -165,14 +165,27 @@ nlohmann::json evaluatedAtJson(const averaging::AveragedTrim& t) {
 
 }  // namespace
 
+MethodWords describeMethod(const averaging::FirstOrderOptions& options, int order) {
+  MethodWords w;
+  w.method = averaging::toString(options.method);
+  if (options.method == averaging::AveragingMethod::Series) {
+    w.smoothing = averaging::toString(options.construction);
+    if (options.construction == averaging::SeriesConstruction::Smoothed) w.n = options.smoothing;
+  } else if (order >= 2) {
+    // The exact method's higher orders use the branch fields (exact_higher_order.h); its
+    // first-order trim uses the physical speed model.
+    w.fields =
+        "exact pullback of the branch fields (small-perturbation speed, exactly quadratic in u)";
+  }
+  return w;
+}
+
 nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   nlohmann::json j;
-  j["method"] = averaging::toString(t.options.method);
-  if (t.options.method == averaging::AveragingMethod::Series) {
-    j["smoothing"] = averaging::toString(t.options.construction);
-    if (t.options.construction == averaging::SeriesConstruction::Smoothed)
-      j["n"] = t.options.smoothing;
-  }
+  const MethodWords w = describeMethod(t.options, 1);
+  j["method"] = w.method;
+  if (w.smoothing) j["smoothing"] = *w.smoothing;
+  if (w.n) j["n"] = *w.n;
   j["state"] = t.state_names;
   j["operating_point"] = toJson(t.state);
   j["positions_given"] = toJson(t.operating_point);
@@ -342,11 +355,8 @@ nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h
     j["U_trim_first_order"] = h.first_order_trim.U;
     j["U_trim_relative_to_first_order"] = h.trim_relative_to_first_order;
   }
+  if (const auto fields = describeMethod(h.trim.options, h.order).fields) j["fields"] = *fields;
   if (h.method == averaging::AveragingMethod::Exact) {
-    // The exact method's higher orders use the branch fields (exact_higher_order.h); its
-    // first-order trim uses the physical speed model.
-    j["fields"] =
-        "exact pullback of the branch fields (small-perturbation speed, exactly quadratic in u)";
     if (h.trimmed) {
       j["U_first_order_balance"] = h.first_order_balance_U;
       j["U_trim_relative_to_first_order_balance"] = h.trim_relative_to_first_order_balance;

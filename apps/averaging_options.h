@@ -2,6 +2,7 @@
 // Options shared by `flapbody trim` and `flapbody stability`, and their JSON writers.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -58,6 +59,16 @@ nlohmann::json toJson(const Eigen::MatrixXd& m);
 nlohmann::json toJson(const Eigen::VectorXd& v);
 nlohmann::json toJson(const Eigen::VectorXcd& v);
 nlohmann::json trimJson(const averaging::AveragedTrim& t);
+/// The words of an analysis' method, as its JSON ("method", "smoothing", "n", "fields") and its
+/// text both print them: the series construction for the series method only, n for the smoothed
+/// series only, and the fields of the exact method's higher orders (order >= 2).
+struct MethodWords {
+  std::string method;
+  std::optional<std::string> smoothing;
+  std::optional<double> n;  ///< [s]
+  std::optional<std::string> fields;
+};
+MethodWords describeMethod(const averaging::FirstOrderOptions& options, int order);
 /// The modes of a stability result (eigenvalue, error, label, eigenvector, participation).
 nlohmann::json modesJson(const averaging::StabilityResult& r);
 /// The paper's symmetric coordinates of one analysis, written into j: symmetric_names,

@@ -48,8 +48,8 @@ void printEvaluatedPoint(std::ostream& out, const averaging::AveragedTrim& t) {
   Eigen::Index row = 0;
   if (t.trim.scaled_residual.size()) t.trim.scaled_residual.cwiseAbs().maxCoeff(&row);
   if (t.equilibrium) {
-    out << "the given point is an averaged equilibrium (scaled residual "
-        << t.trim.residual_norm << ")\n";
+    out << "the given point is an averaged equilibrium (scaled residual " << t.trim.residual_norm
+        << ")\n";
     return;
   }
   out << "NOT an averaged equilibrium: scaled residual " << t.trim.residual_norm << ", largest in "
@@ -97,18 +97,18 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
       withAtContext(o, [&] { return averaging::calcHigherOrderStability(model, hs); });
   const auto& st = h.stability;
 
-  const nlohmann::json j = higherOrderStabilityJson(h, o.model);
   if (o.json) {
-    printJson(j);
+    printJson(higherOrderStabilityJson(h, o.model));
     return;
   }
   std::ostringstream out;
   out << std::setprecision(5);
+  const MethodWords w = describeMethod(h.trim.options, h.order);
   out << kOrderNames[h.order] << "-order averaged stability of " << o.model << " (method "
-      << j["method"].get<std::string>();
-  if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
-  if (j.contains("n")) out << " n = " << j["n"].get<double>() << " s";
-  if (j.contains("fields")) out << ", " << j["fields"].get<std::string>();
+      << w.method;
+  if (w.smoothing) out << ", " << *w.smoothing;
+  if (w.n) out << " n = " << *w.n << " s";
+  if (w.fields) out << ", " << *w.fields;
   out << "; operating point " << averaging::toString(op) << ")\n";
   out << (h.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << h.trim.U << " "
       << describeInputUnit(model) << " (first order: " << h.first_order_trim.U
@@ -165,23 +165,23 @@ void run(const StabilityCli& o) {
       withAtContext(o, [&] { return averaging::calcAveragedStability(model, s); });
   const auto& st = a.stability;
 
-  nlohmann::json j = stabilityJson(a, o.model, 1);
-  if (op == averaging::OperatingPointChoice::Symmetric) {
-    j["operating_point_choice"] = "symmetric";
-    nlohmann::json p;
-    for (const auto& [name, value] : op_positions) p[name] = value;
-    j["operating_point_positions"] = p;
-  }
   if (o.json) {
+    nlohmann::json j = stabilityJson(a, o.model, 1);
+    if (op == averaging::OperatingPointChoice::Symmetric) {
+      j["operating_point_choice"] = "symmetric";
+      nlohmann::json p;
+      for (const auto& [name, value] : op_positions) p[name] = value;
+      j["operating_point_positions"] = p;
+    }
     printJson(j);
     return;
   }
   std::ostringstream out;
   out << std::setprecision(5);
-  out << "first-order averaged stability of " << o.model << " (method "
-      << j["method"].get<std::string>();
-  if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
-  if (j.contains("n")) out << " n = " << a.trim.options.smoothing << " s";
+  const MethodWords w = describeMethod(a.trim.options, 1);
+  out << "first-order averaged stability of " << o.model << " (method " << w.method;
+  if (w.smoothing) out << ", " << *w.smoothing;
+  if (w.n) out << " n = " << *w.n << " s";
   out << ")\n";
   out << (a.trimmed ? "at the averaged trim" : "at the given input") << ": U = " << a.trim.U << " "
       << describeInputUnit(model) << " (eq. 19: " << a.trim.U_eq19 << "), epsilon =";

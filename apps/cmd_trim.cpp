@@ -18,18 +18,18 @@ void run(const AveragingCliOptions& o) {
   if (s.U) throw std::invalid_argument("trim solves for U: --U is not an option of trim");
   const averaging::AveragedTrim t =
       withAtContext(o, [&] { return averaging::calcAveragedTrim(model, s); });
-  nlohmann::json j = trimJson(t);
-  j["model"] = o.model;
   if (o.json) {
+    nlohmann::json j = trimJson(t);
+    j["model"] = o.model;
     printJson(j);
     return;
   }
   std::ostringstream out;
   out << std::setprecision(6);
-  out << "first-order averaged trim of " << o.model << " (method "
-      << j["method"].get<std::string>();
-  if (j.contains("smoothing")) out << ", " << j["smoothing"].get<std::string>();
-  if (j.contains("n")) out << " n = " << t.options.smoothing << " s";
+  const MethodWords w = describeMethod(t.options, 1);
+  out << "first-order averaged trim of " << o.model << " (method " << w.method;
+  if (w.smoothing) out << ", " << *w.smoothing;
+  if (w.n) out << " n = " << *w.n << " s";
   out << ")\n";
   if (t.U_eq19 > 0) {
     out << "U_trim = " << t.U << " " << describeInputUnit(model) << " (" << t.U_total

@@ -42,9 +42,9 @@ void checkReport(const std::string& name) {
   EXPECT_FALSE(readFile(dir + "/report.html").empty());
   EXPECT_FALSE(readFile(dir + "/report.md").empty());
 
-  const RunResult t = flapbody::test::runCommand(
-      kExe, "trim " + quoteShell(model) + " --method series --json", dir + "_trim",
-      kRunTimeoutSeconds);
+  const RunResult t =
+      flapbody::test::runCommand(kExe, "trim " + quoteShell(model) + " --method series --json",
+                                 dir + "_trim", kRunTimeoutSeconds);
   ASSERT_EQ(t.status, 0) << t.err;
   const double U_cmd = nlohmann::json::parse(t.out)["U_trim"].get<double>();
   const double U_report = j["trim"]["first_order"]["series_one_sided"]["U_trim"].get<double>();
@@ -59,10 +59,12 @@ void checkReport(const std::string& name) {
   for (const auto& row : j["comparison"]["rows"]) {
     if (row["method"] != "exact") continue;
     using flapbody::test::symmetricEntry;
-    const double A63 = symmetricEntry(sj, "A_symmetric", "theta-dot", "theta").get<double>();
-    const double A66 = symmetricEntry(sj, "A_symmetric", "theta-dot", "theta-dot").get<double>();
-    EXPECT_NEAR(row["A63"].get<double>(), A63, kSameComputationTol * std::abs(A63)) << name;
-    EXPECT_NEAR(row["A66"].get<double>(), A66, kSameComputationTol * std::abs(A66)) << name;
+    const double stiffness = symmetricEntry(sj, "A_symmetric", "theta-dot", "theta").get<double>();
+    const double damping =
+        symmetricEntry(sj, "A_symmetric", "theta-dot", "theta-dot").get<double>();
+    EXPECT_NEAR(row["A63"].get<double>(), stiffness, kSameComputationTol * std::abs(stiffness))
+        << name;
+    EXPECT_NEAR(row["A66"].get<double>(), damping, kSameComputationTol * std::abs(damping)) << name;
     compared = true;
   }
   EXPECT_TRUE(compared) << name << ": no first-order exact row";
