@@ -174,6 +174,10 @@ void floquetJacobianJson(nlohmann::json& j, const FloquetSymmetric& s) {
 
 nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit,
                            const ModelStructure& structure) {
+  return floquetJson(f, calcFloquetSymmetric(f, orbit, structure));
+}
+
+nlohmann::json floquetJson(const periodic::HoverFloquet& f, const FloquetSymmetric& symmetric) {
   const auto& a = f.analysis;
   nlohmann::json j;
   // Model evaluations of the monodromy and its step study, beside the orbit's `evaluations`.
@@ -218,7 +222,7 @@ nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::Hove
                      {"finite_difference_error", e.monodromy.error.maxCoeff()}});
   j["step_study"] = study;
   j["integration_error"] = f.integration_error;
-  floquetJacobianJson(j, calcFloquetSymmetric(f, orbit, structure));
+  floquetJacobianJson(j, symmetric);
   return j;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/floquet_symmetric.h"
 #include "periodic/adapter/flap_period_map.h"
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
@@ -35,7 +36,6 @@ struct PeriodicCliOptions {
 
 /// Adds MODEL, --U, --at, --accuracy, --steps, --threads, --json.
 void addPeriodicOptions(CLI::App* sub, PeriodicCliOptions& o);
-
 
 struct OrbitRun {
   std::unique_ptr<periodic::FlapPeriodMap> map;
@@ -61,5 +61,7 @@ periodic::HoverFloquet analyzeFloquet(OrbitRun& run, const PeriodicCliOptions& o
 nlohmann::json orbitJson(const periodic::HoverOrbit& orbit);
 nlohmann::json floquetJson(const periodic::HoverFloquet& f, const periodic::HoverOrbit& orbit,
                            const ModelStructure& structure);
+/// The same, with A_floquet's symmetric blocks already computed (calcFloquetSymmetric).
+nlohmann::json floquetJson(const periodic::HoverFloquet& f, const FloquetSymmetric& symmetric);
 
 }  // namespace flapbody::app

@@ -43,8 +43,8 @@ FloquetSection calcFloquetSection(const FlapModel& model, const std::string& pat
   OrbitRun r = solveOrbit(model, o, quiet);
   const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
   s.json = orbitJson(r.orbit);
-  s.json.update(floquetJson(f, r.orbit, model.getStructure()));
   s.symmetric = calcFloquetSymmetric(f, r.orbit, model.getStructure());
+  s.json.update(floquetJson(f, s.symmetric));
   s.json["model"] = path;
   s.json["U_guess_source"] = r.U_guess_source;
   addViewer(s, model, path, r, f);

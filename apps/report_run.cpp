@@ -232,7 +232,7 @@ nlohmann::json higherOrderTrimJson(const nlohmann::json& h) {
   return t;
 }
 
-nlohmann::json higherOrderComparisonRow(const std::string& key, const std::string& label, int order,
+nlohmann::json higherOrderComparisonRow(const std::string& key, const std::string& label,
                                         const HigherOrderSection& section, double seconds,
                                         double T) {
   const nlohmann::json& h = section.json;
@@ -240,7 +240,7 @@ nlohmann::json higherOrderComparisonRow(const std::string& key, const std::strin
   nlohmann::json r;
   r["method"] = key;
   r["label"] = label;
-  r["order"] = order;
+  r["order"] = section.order;
   r["trimmed"] = trimmed;
   r["U"] = trimmed ? h["U_trim"] : h["evaluated_at"]["U"];
   r["U_relative_to_eq19"] =
@@ -276,7 +276,7 @@ void addHigherOrder(ReportRun& r, const std::string& method_label, const std::st
   r.magnus[key] = h["magnus_condition"];
   const std::string label =
       std::string(o.order == 2 ? "second" : "third") + " order, " + method_label;
-  const nlohmann::json row = higherOrderComparisonRow(key, label, o.order, o, seconds, r.T);
+  const nlohmann::json row = higherOrderComparisonRow(key, label, o, seconds, r.T);
   j["comparison"]["rows"].push_back(row);
   r.figures()["eigenvalues"].push_back(
       eigenvalueFigureRow(key, row["label"], row["eigenvalues"], row["multipliers"]));

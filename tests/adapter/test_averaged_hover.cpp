@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../support/coordinate_error.h"
 #include "averaging/adapter/averaged_hover.h"
 #include "averaging/adapter/simbody_system.h"
 #include "plugin/flap_model.h"
@@ -580,17 +581,11 @@ TEST(averaged_hover, GivenPositionReachesTheTrimExactly) {
 TEST(averaged_hover, UnknownOperatingPointCoordinateIsNamed) {
   AveragingSettings s;
   s.at = {{"body_pitch", 0.1}, {"nosuch", 1.0}};
-  try {
-    calcAveragedTrim(hawkmoth(), s);
-    ADD_FAILURE() << "an unknown coordinate was accepted";
-  } catch (const CoordinateError& e) {
-    EXPECT_EQ(e.getKind(), CoordinateError::Kind::Unknown);
-    EXPECT_EQ(e.getCoordinate(), "nosuch");
-    const std::string what = e.what();
-    EXPECT_NE(what.find("operating point coordinate 'nosuch'"), std::string::npos) << what;
-    EXPECT_NE(what.find("heave"), std::string::npos) << what;
-    EXPECT_EQ(what.find("--at"), std::string::npos) << what;
-  }
+  const std::string what = test::expectCoordinateError([&] { calcAveragedTrim(hawkmoth(), s); },
+                                                       CoordinateError::Kind::Unknown, "nosuch");
+  EXPECT_NE(what.find("operating point coordinate 'nosuch'"), std::string::npos) << what;
+  EXPECT_NE(what.find("heave"), std::string::npos) << what;
+  EXPECT_EQ(what.find("--at"), std::string::npos) << what;
 }
 
 // The series settings are checked in the library's words (the command line words its flags).

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "../support/coordinate_error.h"
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
 #include "plugin/model_description.h"
@@ -227,24 +228,13 @@ TEST_F(ForcedPendulum, UnknownGuessCoordinateIsNamed) {
   HoverOrbitOptions o;
   o.settle_periods = 0;
   o.initial = {{"swing", 0.1}, {"swng", 0.2}};
-  try {
-    solveHoverOrbit(map, o);
-    ADD_FAILURE() << "an unknown coordinate was accepted";
-  } catch (const CoordinateError& e) {
-    EXPECT_EQ(e.getKind(), CoordinateError::Kind::Unknown);
-    EXPECT_EQ(e.getCoordinate(), "swng");
-    const std::string what = e.what();
-    EXPECT_NE(what.find("initial guess coordinate 'swng'"), std::string::npos) << what;
-    EXPECT_NE(what.find("swing_dot"), std::string::npos) << what;
-  }
+  const auto solve = [&] { solveHoverOrbit(map, o); };
+  const std::string what =
+      test::expectCoordinateError(solve, CoordinateError::Kind::Unknown, "swng");
+  EXPECT_NE(what.find("initial guess coordinate 'swng'"), std::string::npos) << what;
+  EXPECT_NE(what.find("swing_dot"), std::string::npos) << what;
   o.initial = {{"swing", 0.1}, {"swing", 0.2}};
-  try {
-    solveHoverOrbit(map, o);
-    ADD_FAILURE() << "a coordinate guessed twice was accepted";
-  } catch (const CoordinateError& e) {
-    EXPECT_EQ(e.getKind(), CoordinateError::Kind::GivenTwice);
-    EXPECT_EQ(e.getCoordinate(), "swing");
-  }
+  test::expectCoordinateError(solve, CoordinateError::Kind::GivenTwice, "swing");
 }
 
 }  // namespace
