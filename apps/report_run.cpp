@@ -418,7 +418,8 @@ void addNondimensionalSection(ReportRun& r, const MethodAnalysis& exact) {
   r.tell("nondimensional derivatives");
   const auto t0 = Clock::now();
   try {
-    r.json()["nondimensional"] = calcNondimensionalDerivatives(r.model, exact.result);
+    r.json()["nondimensional"] =
+        nondimensionalJson(averaging::calcNondimensionalDerivatives(r.model, exact.result));
   } catch (const std::exception& e) {
     r.notAvailable("nondimensional", e.what());
   }
