@@ -1,5 +1,6 @@
 #include "apps/averaging_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -17,6 +18,11 @@ void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U) {
   sub->add_option("--n", o.n, "smoothing parameter n [s] (implies --smoothing smoothed)")
       ->each([&o](const std::string&) { o.n_given = true; });
   sub->add_option("--at", o.at, "operating point: NAME=VALUE (positions by coordinate name)");
+  sub->add_option("--unknowns", o.unknowns,
+                  "the trim's unknowns besides the mean velocities, comma-separated: U, tau_0 "
+                  "and position coordinates (default: U, and tau_0 with the mean flap angles "
+                  "where a moment is left)")
+      ->delimiter(',');
   if (with_U)
     sub->add_option("--U", o.U,
                     "evaluate at this U per actuated joint [N m or N] instead of trimming");
@@ -109,6 +115,9 @@ averaging::AveragingSettings toSettings(const AveragingCliOptions& o) {
     s.U = U;
   }
   checkSeriesFlags(o, s.method, s.construction);
+  s.unknowns = parseTrimUnknowns(o.unknowns);
+  if (s.U && s.unknowns && s.unknowns->U)
+    throw std::invalid_argument("--U and --unknowns U: U is either given or solved for");
   for (const std::string& a : o.at) {
     try {
       s.at.push_back(parseAssignment(a));
@@ -208,6 +217,7 @@ nlohmann::json trimJson(const averaging::AveragedTrim& t) {
   j["residual_history"] = t.trim.residual_history;
   j["moment_balanced"] = t.moment_balanced;
   if (t.moment_balanced) j["balance_note"] = t.balance_note;
+  if (!t.unknowns.empty()) j["unknowns"] = t.unknowns;
   return j;
 }
 
@@ -382,6 +392,41 @@ nlohmann::json higherOrderStabilityJson(const averaging::HigherOrderStability& h
   }
   j["system_evaluations"] = h.system_evaluations;
   return j;
+}
+
+std::string describeFlagCoordinateError(const CoordinateError& e, const AveragingCliOptions& o) {
+  const std::string& name = e.getCoordinate();
+  const auto named = [&name](const std::string& entry) {
+    return entry == name || entry.rfind(name + "=", 0) == 0;
+  };
+  const bool in_at = std::any_of(o.at.begin(), o.at.end(), named);
+  if (!in_at && std::any_of(o.unknowns.begin(), o.unknowns.end(), named))
+    return "--unknowns: " + describeCoordinateError(e);
+  return describeAtError(e, o.at);
+}
+
+std::optional<averaging::TrimUnknowns> parseTrimUnknowns(const std::vector<std::string>& names) {
+  if (names.empty()) return std::nullopt;
+  averaging::TrimUnknowns u;
+  for (const std::string& n : names) {
+    bool& flag = n == "U" ? u.U : u.bias;
+    if (n == "U" || n == "tau_0") {
+      if (flag) throw std::invalid_argument("--unknowns: '" + n + "' is given twice");
+      flag = true;
+    } else if (n.empty()) {
+      throw std::invalid_argument("--unknowns: an empty entry (give U, tau_0 or position names)");
+    } else {
+      u.positions.push_back(n);
+    }
+  }
+  return u;
+}
+
+void printChosenUnknowns(std::ostream& out, const averaging::AveragedTrim& t,
+                         const FlapModel& model) {
+  if (t.unknowns.empty()) return;
+  out << "solved for: " << joinNames(t.unknowns) << " (tau_0 = " << t.bias << " "
+      << describeInputUnit(model) << "; the other positions given)\n";
 }
 
 }  // namespace flapbody::app

@@ -21,10 +21,11 @@ struct AveragingCliOptions {
   bool n_given = false;
   std::string U;
   std::vector<std::string> at;
+  std::vector<std::string> unknowns;  ///< --unknowns, split at commas
   bool json = false;
 };
 
-/// Adds MODEL, --method, --smoothing, --n, --at, --json (and --U when with_U).
+/// Adds MODEL, --method, --smoothing, --n, --at, --unknowns, --json (and --U when with_U).
 void addAveragingOptions(CLI::App* sub, AveragingCliOptions& o, bool with_U);
 /// Validated settings: the flags parsed (--at into coordinate values) and their combination
 /// checked; std::invalid_argument names the flag.
@@ -44,14 +45,28 @@ std::string describeCoordinateError(const CoordinateError& e);
 /// message quotes).
 std::string describeAtError(const CoordinateError& e, const std::vector<std::string>& at);
 
-/// Runs `f`, putting errors of the --at coordinates (unknown, given twice, set by the
-/// symmetric operating point) into the command line's words.
+/// describeAtError for a coordinate of --at; "--unknowns: ..." for one named only by --unknowns.
+std::string describeFlagCoordinateError(const CoordinateError& e, const AveragingCliOptions& o);
+/// The trim's unknowns of --unknowns (U, tau_0, position names); unset when the flag is absent.
+/// std::invalid_argument for U or tau_0 given twice or an empty entry.
+std::optional<averaging::TrimUnknowns> parseTrimUnknowns(const std::vector<std::string>& names);
+/// "solved for: mean velocities, U, tau_0, ... (tau_0 = ... N m)" where the trim's unknowns were
+/// chosen, nothing otherwise.
+void printChosenUnknowns(std::ostream& out, const averaging::AveragedTrim& t,
+                         const FlapModel& model);
+
+/// Runs `f`, putting the library's errors that name a setting into the command line's words:
+/// the --at coordinates (unknown, given twice, set by the symmetric operating point) and an
+/// amplitude a model without lift needs (--U).
 template <class F>
-auto withAtContext(const AveragingCliOptions& o, F f) -> decltype(f()) {
+auto withFlagWords(const AveragingCliOptions& o, F f) -> decltype(f()) {
   try {
     return f();
   } catch (const CoordinateError& e) {
-    throw std::invalid_argument(describeAtError(e, o.at));
+    throw std::invalid_argument(describeFlagCoordinateError(e, o));
+  } catch (const averaging::NoLiftError& e) {
+    throw std::invalid_argument(e.getFile() + ": " + averaging::NoLiftError::kReason +
+                                ": give --U or <flapbody:stroke amplitude>");
   }
 }
 

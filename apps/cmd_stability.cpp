@@ -94,7 +94,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
   hs.order = o.order;
   hs.operating_point = op;
   const averaging::HigherOrderStability h =
-      withAtContext(o, [&] { return averaging::calcHigherOrderStability(model, hs); });
+      withFlagWords(o, [&] { return averaging::calcHigherOrderStability(model, hs); });
   const auto& st = h.stability;
 
   if (o.json) {
@@ -115,6 +115,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
       << ", eq. 19: " << h.trim.U_eq19 << "), epsilon =";
   for (double e : h.trim.epsilon) out << " " << e;
   out << (h.trim.epsilon.empty() ? " - (no switching joint)\n" : " rad\n");
+  printChosenUnknowns(out, h.first_order_trim, model);
   printEvaluatedPoint(out, h.trim);
   if (!h.balance_row.empty())
     out << "U from the " << h.balance_row << " row; residual of the other rows (scaled) "
@@ -156,13 +157,17 @@ void run(const StabilityCli& o) {
       throw std::invalid_argument(
           "--U with --operating-point symmetric at order 1: the symmetric point is evaluated at "
           "the paper point's trim U");
+    if (s.unknowns)
+      throw std::invalid_argument(
+          "--unknowns with --operating-point symmetric at order 1: the symmetric point is "
+          "evaluated, not trimmed");
     double U = 0;
-    s.at = withAtContext(
+    s.at = withFlagWords(
         o, [&] { return averaging::findSymmetricOperatingPoint(model, s, U, &op_positions); });
     s.U = U;  // not an equilibrium there: evaluated at the paper point's trim U
   }
   const averaging::AveragedStability a =
-      withAtContext(o, [&] { return averaging::calcAveragedStability(model, s); });
+      withFlagWords(o, [&] { return averaging::calcAveragedStability(model, s); });
   const auto& st = a.stability;
 
   if (o.json) {
@@ -187,6 +192,7 @@ void run(const StabilityCli& o) {
       << describeInputUnit(model) << " (eq. 19: " << a.trim.U_eq19 << "), epsilon =";
   for (double e : a.trim.epsilon) out << " " << e;
   out << (a.trim.epsilon.empty() ? " - (no switching joint)" : " rad") << "\n";
+  printChosenUnknowns(out, a.trim, model);
   printEvaluatedPoint(out, a.trim);
   out << "A = D Lambda_1:\n";
   printMatrix(out, st.jacobian.value, a.trim.state_names);

@@ -134,7 +134,7 @@ void checkSettings(const SweepCli& o, const SweepPlan& plan) {
   if (model.getActuated().empty() || !model.getDescription().stroke)
     throw std::invalid_argument(plan.model.path +
                                 ": the model has no actuated joint (<flapbody:stroke actuated>)");
-  withAtContext(o, [&] {
+  withFlagWords(o, [&] {
     return averaging::getOperatingPoint(averaging::makeSwitchedSystem(model), plan.settings.at);
   });
 }

@@ -80,11 +80,7 @@ void solveEquilibriumAtModelAmplitude(const FlapModel& model, const SwitchedMech
                                       const SimbodyScales& scales, Lambda& lambda,
                                       AveragedTrim& out) {
   const auto& stroke = model.getDescription().stroke;
-  if (!stroke || !stroke->amplitude)
-    throw std::invalid_argument(
-        model.getDescription().file +
-        ": the model has no lift (no wings, or k_L = 0 at this alpha_m), so U cannot be "
-        "trimmed against the weight: give --U or <flapbody:stroke amplitude>");
+  if (!stroke || !stroke->amplitude) throw NoLiftError(model.getDescription().file);
   out.U = *stroke->amplitude;
   TrimProblem p;
   p.function_with_error = [&](const Eigen::VectorXd& x, const Eigen::VectorXd&) {
@@ -183,6 +179,23 @@ void evaluateAtGivenU(const SwitchedMechanicalSystem& sys, const SimbodyScales& 
   out.epsilon = a.flap_excursion;
 }
 
+/// The solved trim's state, with the switching velocities that the trim leaves at rounding level
+/// (about 1e-14 rad/s, of either sign) put exactly on their surface: hover sits on phi-dot = 0,
+/// where a quantity is the mean of its one-sided limits (docs/theory/AVERAGING.md §2.2). Left at
+/// +-1e-14, the exact Lambda_1, which jumps across phi-dot = 0, would make A depend on the sign
+/// of rounding. Then the flap excursions there.
+void finishSolvedTrim(const SwitchedMechanicalSystem& sys, const LambdaOne& lambda,
+                      AveragedTrim& out) {
+  out.state = out.trim.state;
+  constexpr double kOnSurface = 1e-9;  // relative to the rate scale; the trim's tolerance
+  for (int k : sys.switch_u) {
+    const int i = sys.nq + k;
+    if (std::abs(out.state[i]) <= kOnSurface * sys.scale[i]) out.state[i] = 0.0;
+  }
+  out.trim.state = out.state;
+  out.epsilon = lambda(out.state, out.U).flap_excursion;
+}
+
 /// Lambda_1 = 0 for U (started at the eq.-19 value) and the mean velocities, and with the
 /// moment balance when a residual is left.
 void solveLiftTrim(const FlapModel& model, const SwitchedMechanicalSystem& sys,
@@ -209,19 +222,68 @@ void solveLiftTrim(const FlapModel& model, const SwitchedMechanicalSystem& sys,
     out.trim = solveWithMomentBalance(model, p, to, first, out);
   }
   out.U = out.trim.parameters[0];
-  out.state = out.trim.state;
-  // Switching velocities that the trim leaves at rounding level (about 1e-14 rad/s, of
-  // either sign) are put exactly on their surface: hover sits on phi-dot = 0, where a
-  // quantity is the mean of its one-sided limits (docs/theory/AVERAGING.md §2.2). Left at
-  // +-1e-14, the exact Lambda_1, which jumps across phi-dot = 0, would make A depend on the sign
-  // of rounding.
-  constexpr double kOnSurface = 1e-9;  // relative to the rate scale; the trim's tolerance
-  for (int k : sys.switch_u) {
-    const int i = sys.nq + k;
-    if (std::abs(out.state[i]) <= kOnSurface * sys.scale[i]) out.state[i] = 0.0;
+  finishSolvedTrim(sys, lambda, out);
+}
+
+/// U where the chosen unknowns do not include it: the settings', the model's amplitude or the
+/// eq.-19 value; the start of U where they do (the settings' U is then refused).
+double findFixedOrStartingU(const FlapModel& model, const AveragingSettings& settings,
+                            double U_eq19) {
+  const TrimUnknowns& u = *settings.unknowns;
+  if (settings.U) {
+    if (u.U)
+      throw std::invalid_argument(
+          "U is both given (the settings' U) and a trim unknown: give one or the other");
+    return *settings.U;
   }
-  out.trim.state = out.state;
-  out.epsilon = lambda(out.state, out.U).flap_excursion;
+  const auto& amplitude = model.getDescription().stroke->amplitude;
+  if (amplitude && *amplitude > 0) return *amplitude;
+  if (U_eq19 > 0) return U_eq19;
+  throw NoLiftError(model.getDescription().file);
+}
+
+/// The trim with the caller's unknowns (trim_unknowns.h), solved once: the parameters are
+/// [U][, tau_0] as chosen, the bias entering Lambda_1 through Z_0 = Z + tau_0 Y.
+void solveChosenUnknowns(const FlapModel& model, const SwitchedMechanicalSystem& sys,
+                         const SimbodyScales& scales, const LambdaOne& lambda, double U_eq19,
+                         const AveragingSettings& settings, AveragedTrim& out) {
+  const TrimUnknowns& u = *settings.unknowns;
+  out.U = findFixedOrStartingU(model, settings, U_eq19);
+  TrimProblem p;
+  setStateOfTrimProblem(sys, scales, out.operating_point, p);
+  p.position_unknowns = findPositionUnknowns(u, sys.names, sys.nq);
+  std::vector<double> start;
+  if (u.U) {
+    start.push_back(out.U);
+    p.parameter_names.push_back("U");
+  }
+  if (u.bias) {
+    start.push_back(out.bias);
+    p.parameter_names.push_back("tau_0");
+  }
+  p.parameters = Eigen::Map<const Eigen::VectorXd>(start.data(), start.size());
+  // The bias is a torque of the size of U's (a fraction of the flap moment).
+  p.parameter_scale = Eigen::VectorXd::Constant(start.size(), std::abs(out.U));
+  p.function_with_error = [&out, &lambda, u](const Eigen::VectorXd& x, const Eigen::VectorXd& P) {
+    if (u.U) out.U = P[0];
+    if (u.bias) out.bias = P[u.U ? 1 : 0];
+    const FirstOrderAverage a = lambda(x, out.U);
+    return FieldValue{a.average.value, a.average.error};
+  };
+  out.unknowns = listTrimUnknowns(u);
+  tellProgress(settings, "trim: solving Lambda_1 = 0 for " + joinNames(out.unknowns) + " (" +
+                             toString(out.options.method) + " method)");
+  TrimResult r = solveTrim(p, makeTrimOptions(out.options.method));
+  if (!r.converged) {
+    r.stop_reason = "with the unknowns " + joinNames(out.unknowns) + ": " + r.stop_reason;
+    throw TrimError(r);
+  }
+  // The last evaluation may have been elsewhere (a rejected line-search step).
+  if (u.U) out.U = r.parameters[0];
+  if (u.bias) out.bias = r.parameters[u.U ? 1 : 0];
+  out.trim = r;
+  out.trim.parameters = Eigen::VectorXd::Constant(1, out.U);
+  finishSolvedTrim(sys, lambda, out);
 }
 
 }  // namespace
@@ -266,7 +328,9 @@ AveragedTrim calcAveragedTrim(const FlapModel& model, const AveragingSettings& s
     return a;
   };
 
-  if (settings.U)
+  if (settings.unknowns)
+    solveChosenUnknowns(model, sys, scales, lambda, h.U_trim_eq19, settings, out);
+  else if (settings.U)
     evaluateAtGivenU(sys, scales, lambda, *settings.U, out);
   else if (!(h.U_trim_eq19 > 0))
     solveEquilibriumAtModelAmplitude(model, sys, scales, lambda, out);
@@ -329,7 +393,7 @@ TermJacobians calcExactTermJacobians(const FirstOrderAveraging& avg, const Eigen
 AveragedStability calcAveragedStability(const FlapModel& model, const AveragingSettings& settings) {
   AveragedStability out;
   out.trim = calcAveragedTrim(model, settings);
-  out.trimmed = !settings.U;
+  out.trimmed = !settings.U || settings.unknowns.has_value();
   const SwitchedMechanicalSystem sys = makeSwitchedSystem(model);
   FirstOrderAveraging avg(sys, makeInput(model, out.trim), out.trim.options);
   const Eigen::VectorXd& x = out.trim.state;

@@ -21,10 +21,12 @@
 // of mass; the result says so (moment_balanced, balance_note).
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "averaging/adapter/simbody_system.h"
+#include "averaging/adapter/trim_unknowns.h"
 #include "averaging/core/first_order_averaging.h"
 #include "averaging/core/stability.h"
 #include "averaging/core/symmetric_coordinates.h"
@@ -41,6 +43,10 @@ struct AveragingSettings {
   std::optional<double> smoothing;  ///< the smoothing time n [s]; implies the smoothed construction
   CoordinateValues at;              ///< the operating point's given coordinates (others zero)
   std::optional<double> U;          ///< evaluate at this U per wing instead of trimming
+  /// The trim's unknowns besides the mean velocities, solved once (trim_unknowns.h); with U
+  /// set and not among them, the trim holds U there. Unset: U against the weight, and the
+  /// moment balance where a residual is left.
+  std::optional<TrimUnknowns> unknowns;
   /// Told each stage of a long analysis (trim, Jacobian, term split), for progress on stderr.
   std::function<void(const std::string&)> progress;
 };
@@ -57,6 +63,27 @@ FirstOrderOptions makeFirstOrderOptions(const FlapModel& model, const AveragingS
 PeriodicInput makeInput(const FlapModel& model, double U);
 /// The same with the bias tau_0 [N m] given instead of the model's.
 PeriodicInput makeInput(const FlapModel& model, double U, double bias);
+
+/// A trim of U against the weight asked of a model without lift (no wings, or k_L = 0 at its
+/// alpha_m) that has no amplitude of its own: there is nothing to solve U from. what() names
+/// the model file, the reason and the two remedies in the library's terms (an evaluation at a
+/// given U, or <flapbody:stroke amplitude>); a front end words its own remedy from getFile()
+/// and kReason.
+class NoLiftError : public std::invalid_argument {
+ public:
+  static constexpr const char* kReason =
+      "the model has no lift (no wings, or k_L = 0 at this alpha_m), so U cannot be trimmed "
+      "against the weight";
+  explicit NoLiftError(const std::string& file)
+      : std::invalid_argument(file + ": " + kReason +
+                              ": evaluate at a given amplitude (the settings' U) or give the "
+                              "model one (<flapbody:stroke amplitude>)"),
+        file_(file) {}
+  const std::string& getFile() const { return file_; }
+
+ private:
+  std::string file_;
+};
 
 struct AveragedTrim {
   std::vector<std::string> state_names;
@@ -75,6 +102,9 @@ struct AveragedTrim {
   /// alone left a residual (the lift's moment about the centre of mass); balance_note says so.
   bool moment_balanced = false;
   std::string balance_note;
+  /// What the trim solved for when the settings chose its unknowns (listTrimUnknowns); empty
+  /// for the default rule.
+  std::vector<std::string> unknowns;
   /// False when the point was given (settings.U), not solved for: then trim.residual is
   /// Lambda at that point and `equilibrium` says whether it happens to vanish there.
   bool solved = true;

@@ -356,8 +356,10 @@ SharedPoint makeSharedPoint(const FlapModel& model, const HigherOrderSettings& s
       out.trim.epsilon[k] = -x_point[p.sys.switch_u[k]];
   // Without lift (U_eq19 = 0) the first-order U is the model's amplitude, not a balance of the
   // weight: the higher orders are evaluated there, and their residual says whether the
-  // first-order equilibrium still is one.
-  out.trimmed = !settings.averaging.U && first.U_eq19 > 0;
+  // first-order equilibrium still is one. Where the caller chose the trim's unknowns, U is
+  // re-balanced only if it is one of them.
+  const auto& chosen = settings.averaging.unknowns;
+  out.trimmed = chosen ? chosen->U : !settings.averaging.U && first.U_eq19 > 0;
   return p;
 }
 

@@ -100,10 +100,12 @@ class Model:
                  fix: Sequence[str] = ..., accuracy: float = ..., samples_per_cycle: int = ...,
                  progress: _Progress = ...) -> SimulationResult: ...
     def trim(self, method: str = ..., smoothing: Optional[str] = ..., n: Optional[float] = ...,
-             at: Optional[Mapping[str, float]] = ..., progress: _Progress = ...) -> TrimResult: ...
+             at: Optional[Mapping[str, float]] = ..., unknowns: Optional[Sequence[str]] = ...,
+             progress: _Progress = ...) -> TrimResult: ...
     def stability(self, order: int = ..., method: Optional[str] = ..., U: Optional[float] = ...,
                   at: Optional[Mapping[str, float]] = ..., smoothing: Optional[str] = ...,
                   n: Optional[float] = ..., operating_point: str = ...,
+                  unknowns: Optional[Sequence[str]] = ...,
                   progress: _Progress = ...) -> StabilityResult: ...
     def orbit(self, U: Optional[float] = ..., at: Optional[Mapping[str, float]] = ...,
               accuracy: float = ..., steps: int = ..., threads: int = ...,

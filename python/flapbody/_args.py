@@ -74,3 +74,17 @@ def names(name, value, allowed, what):
         if v not in allowed:
             raise ValueError(f"{name}: unknown {what} {v!r} (the model's: {', '.join(allowed)})")
     return list(value)
+
+
+def unknowns_options(unknowns, state_names):
+    """The ``--unknowns`` argument of a list of trim unknowns: "U", "tau_0" or positions."""
+    if unknowns is None:
+        return []
+    if isinstance(unknowns, str) or not all(isinstance(u, str) for u in unknowns):
+        raise TypeError(f"unknowns={unknowns!r}: expected a list of names (U, tau_0, positions)")
+    names = list(unknowns)
+    for u in names:
+        if u not in ("U", "tau_0") and u not in state_names:
+            raise ValueError(f"unknowns={names!r}: {u!r} is neither U, tau_0 nor a coordinate "
+                             f"of the state ({', '.join(state_names)})")
+    return ["--unknowns", ",".join(names)] if names else []

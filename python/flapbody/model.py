@@ -94,18 +94,24 @@ class Model:
         doc, arrays = _run(args, progress)
         return SimulationResult(doc, arrays)
 
-    def trim(self, method="exact", smoothing=None, n=None, at=None, progress=None):
-        """First-order averaged trim (``flapbody trim``): U and the averaged equilibrium."""
+    def trim(self, method="exact", smoothing=None, n=None, at=None, unknowns=None,
+             progress=None):
+        """First-order averaged trim (``flapbody trim``): U and the averaged equilibrium.
+
+        unknowns: the trim's unknowns besides the mean velocities, e.g. ``["U", "tau_0",
+        "flap_left", "flap_right"]`` (None: U, and the moment balance where one is needed).
+        """
         args = ["trim", self.path, "--json"] + self._averaging_args(method, smoothing, n, at)
+        args += _args.unknowns_options(unknowns, self.state_names)
         return TrimResult(_run(args, progress)[0])
 
     def stability(self, order=1, method=None, U=None, at=None, smoothing=None, n=None,
-                  operating_point="paper", progress=None):
+                  operating_point="paper", unknowns=None, progress=None):
         """Averaged stability (``flapbody stability``): A = D(Lambda_1 + ... + Lambda_order)
         at the averaged trim (or at the given U), eigenvalues with error bounds, modes.
 
         order: 1, 2 or 3. method: ``"exact"`` or ``"series"`` (None: exact at order 1, series
-        at orders 2-3). operating_point: ``"paper"`` or ``"symmetric"``.
+        at orders 2-3). operating_point: ``"paper"`` or ``"symmetric"``. unknowns: as trim's.
         """
         order = _args.number("order", order, integer=True)
         if order not in (1, 2, 3):
@@ -115,6 +121,7 @@ class Model:
         if U is not None:
             args += ["--U", _args.text(_args.number("U", U))]
         args += self._averaging_args(method, smoothing, n, at)
+        args += _args.unknowns_options(unknowns, self.state_names)
         return StabilityResult(_run(args, progress)[0])
 
     def orbit(self, U=None, at=None, accuracy=1e-10, steps=200, threads=2, progress=None):

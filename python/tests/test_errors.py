@@ -59,6 +59,10 @@ def test_analysis_arguments(hawkmoth):
         hawkmoth.orbit(steps=4)
     with pytest.raises(TypeError, match="progress=3"):
         hawkmoth.trim(progress=3)
+    with pytest.raises(ValueError, match="'wing' is neither U, tau_0 nor a coordinate"):
+        hawkmoth.trim(unknowns=["U", "wing"])
+    with pytest.raises(TypeError, match="unknowns='U'"):
+        hawkmoth.trim(unknowns="U")
 
 
 def test_the_commands_own_refusal_arrives_as_value_error(hawkmoth):

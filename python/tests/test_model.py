@@ -16,6 +16,14 @@ def test_trim_equals_the_command(hawkmoth):
     assert t.to_dict() == cli_json("trim", HAWKMOTH, "--method", "series")
 
 
+def test_trim_with_chosen_unknowns_equals_the_command(hawkmoth):
+    unknowns = ["U", "tau_0", "flap_left", "flap_right"]
+    t = hawkmoth.trim(method="series", unknowns=unknowns)
+    assert t.to_dict() == cli_json("trim", HAWKMOTH, "--method", "series", "--unknowns",
+                                   ",".join(unknowns))
+    assert t.to_dict()["unknowns"] == ["mean velocities"] + unknowns
+
+
 def test_first_order_stability_equals_the_command_and_numpy(hawkmoth):
     st = hawkmoth.stability(order=1, method="series")
     assert st.to_dict() == cli_json("stability", HAWKMOTH, "--order", "1", "--method", "series")

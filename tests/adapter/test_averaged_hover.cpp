@@ -622,3 +622,27 @@ TEST(averaged_hover, SeriesSettingsAreCheckedInTheLibrarysWords) {
   EXPECT_EQ(smoothed.construction, SeriesConstruction::Smoothed);
   EXPECT_EQ(smoothed.smoothing, 0.02);
 }
+
+namespace {
+
+// A model without lift (alpha_m = 0: k_L = 0) and without an amplitude of its own cannot trim U
+// against the weight: the refusal is a NoLiftError that names the model file and both remedies
+// in the library's terms, never a command-line flag.
+TEST(averaged_hover, NoLiftWithoutAmplitudeNamesTheFileAndTheRemedies) {
+  ModelDescription d = readModelFile(kHawkmoth);
+  d.stroke->alpha_m = 0;
+  d.stroke->amplitude.reset();
+  const FlapModel model = FlapModel::build(d);
+  try {
+    calcAveragedTrim(model, AveragingSettings{});
+    ADD_FAILURE() << "a trim without lift was accepted";
+  } catch (const NoLiftError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.getFile(), kHawkmoth);
+    EXPECT_EQ(what.rfind(kHawkmoth + ": " + NoLiftError::kReason, 0), 0u) << what;
+    EXPECT_NE(what.find("<flapbody:stroke amplitude>"), std::string::npos) << what;
+    EXPECT_EQ(what.find("--"), std::string::npos) << what;
+  }
+}
+
+}  // namespace

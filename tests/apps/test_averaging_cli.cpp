@@ -122,18 +122,16 @@ TEST(averaging_cli, BadInputZeroAlphaMHasNoLiftAndCannotBeTrimmed) {
   expectRejected(r, {"lift", model});
 }
 
-// KNOWN BUG (fails until fixed): at alpha_m = 90 deg the lift is zero as well, but
-// cos(pi/2) = 6.1e-17 in floating point, so k_L = 1e-19 > 0 passes the "no lift" check
-// (plugin/hover_figures.cpp: `if (h.k_L > 0)`; averaging/adapter/averaged_hover.cpp:
-// `if (!(h.U_trim_eq19 > 0))`) and trim "converges" in 0 iterations at U = 1.7e5 N m per wing
-// with epsilon = 8.8e7 rad. Fix: treat sin(alpha_m) cos(alpha_m) below a relative threshold
-// (say 1e-9) as no lift.
+// At alpha_m = 90 deg the lift is zero as well, but cos(pi/2) = 6.1e-17 in floating point: a
+// test k_L > 0 would pass k_L = 1e-19 and "trim" at U = 1.7e5 N m per wing. The lift is treated
+// as zero below a relative threshold, so the model is refused like alpha_m = 0. With the series
+// method because it fails first; the command must name the remedy in its own flag's words.
 TEST(averaging_cli, BadInputAlphaM90HasNoLiftAndCannotBeTrimmed) {
   const std::string text = readFile(kHawkmoth);
   const std::string model =
       writeModel(replaceOnce(text, "alpha_m_deg=\"30\"", "alpha_m_deg=\"90\""));
   const RunResult r = runFlapbody("trim " + quoteShell(model) + " --method series");
-  expectRejected(r, {"lift", model});
+  expectRejected(r, {"lift", model, "give --U"});
 }
 
 TEST(averaging_cli, BadInputNonPositiveNIsRejectedNamingTheOption) {
@@ -315,8 +313,8 @@ TEST(averaging_cli, GivenUIsEvaluatedNotTrimmedAndSaysHowFarFromEquilibrium) {
   ASSERT_EQ(t.status, 0) << t.err;
   const double U_trim = nlohmann::json::parse(t.out)["U_trim"].get<double>();
   const double U = 0.0025;
-  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) +
-                                  " --method series --json --U 0.0025");
+  const RunResult r =
+      runFlapbody("stability " + quoteShell(kHawkmoth) + " --method series --json --U 0.0025");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.value("trimmed", true));
@@ -335,15 +333,15 @@ TEST(averaging_cli, GivenUIsEvaluatedNotTrimmedAndSaysHowFarFromEquilibrium) {
   const double expected = g * ((U / U_trim) * (U / U_trim) - 1.0);
   EXPECT_NEAR(e["residual"][w].get<double>(), expected, kQuadraticLiftRelTol * expected);
 
-  const RunResult text = runFlapbody("stability " + quoteShell(kHawkmoth) +
-                                     " --method series --U 0.0025", "text");
+  const RunResult text =
+      runFlapbody("stability " + quoteShell(kHawkmoth) + " --method series --U 0.0025", "text");
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("NOT an averaged equilibrium"), std::string::npos) << text.out;
 }
 
 TEST(averaging_cli, NegativeOrZeroUIsWarnedAbout) {
-  const RunResult r = runFlapbody("stability " + quoteShell(kHawkmoth) +
-                                  " --method series --U -0.002 --json");
+  const RunResult r =
+      runFlapbody("stability " + quoteShell(kHawkmoth) + " --method series --U -0.002 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("half a period later"), std::string::npos) << r.err;
   const RunResult z =
@@ -352,3 +350,30 @@ TEST(averaging_cli, NegativeOrZeroUIsWarnedAbout) {
 }
 
 }  // namespace
+
+// --unknowns: each refusal names the flag and the entry; a chosen set is listed in the JSON.
+TEST(averaging_cli, BadInputUnknownsNameTheFlagAndTheEntry) {
+  const RunResult unknown =
+      runFlapbody("trim " + quoteShell(kHawkmoth) + " --unknowns U,nosuch", testName() + "unknown");
+  expectRejected(unknown, {"--unknowns", "nosuch", "body_pitch"});
+  const RunResult twice =
+      runFlapbody("trim " + quoteShell(kHawkmoth) + " --unknowns U,U", testName() + "twice");
+  expectRejected(twice, {"--unknowns", "'U'"});
+  const RunResult both = runFlapbody(
+      "stability " + quoteShell(kHawkmoth) + " --U 0.002 --unknowns U", testName() + "both");
+  expectRejected(both, {"--U", "--unknowns"});
+}
+
+TEST(averaging_cli, ChosenUnknownsAreListedInTheJson) {
+  const std::string model = kSourceDir + "/urdf/examples/hawkmoth_hinge_ahead.urdf";
+  const RunResult r =
+      runFlapbody("trim " + quoteShell(model) +
+                  " --method series --unknowns U,tau_0,flap_left,flap_right --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const std::vector<std::string> listed = {"mean velocities", "U", "tau_0", "flap_left",
+                                           "flap_right"};
+  EXPECT_EQ(j["unknowns"].get<std::vector<std::string>>(), listed);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_GT(std::abs(j["bias"].get<double>()), 0) << "the bias carries the hinge's moment";
+}
