@@ -1,8 +1,8 @@
 #pragma once
 // The trim's unknowns chosen by the caller (docs/theory/AVERAGING.md §7.5). By default the
 // first-order trim solves for U and the mean velocities, and adds the bias tau_0 and the mean flap
-// angles when a residual is left (§7.2). A caller who knows what balances their vehicle names
-// the unknowns instead, and the trim solves exactly those, once:
+// angles when a residual is left (docs/theory/AVERAGING.md §7.2). A caller who knows what balances
+// their vehicle names the unknowns instead, and the trim solves exactly those, once:
 //
 //   TrimUnknowns u;
 //   u.U = true;  u.bias = true;  u.positions = {"flap_R", "flap_L"};   // the moment balance
@@ -10,12 +10,12 @@
 //   AveragedTrim t = calcAveragedTrim(model, s);   // t.unknowns: "mean velocities", "U", ...
 //
 // The mean velocities are always unknowns (Lambda_1's position rows are not q-dot = u where b
-// switches with the wing pitch, §7.1). A parameter that is not an unknown keeps its value: U the
-// settings' U, else the model's amplitude, else the eq.-19 value; tau_0 the model's bias. The
-// positions that are not unknowns keep the operating point's values (settings.at), and a
-// position that is an unknown starts from its value there. The problem may be over- or
-// under-determined: the trim is solved in the least-squares, least-norm sense (trim.h), and a
-// residual left over is a TrimError that names the unknowns.
+// switches with the wing pitch, docs/theory/AVERAGING.md §7.1). A parameter that is not an unknown
+// keeps its value: U the settings' U, else the model's amplitude, else the eq.-19 value; tau_0 the
+// model's bias. The positions that are not unknowns keep the operating point's values
+// (settings.at), and a position that is an unknown starts from its value there. The problem may be
+// over- or under-determined: the trim is solved in the least-squares, least-norm sense (trim.h),
+// and a residual left over is a TrimError that names the unknowns.
 #include <string>
 #include <vector>
 
