@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "apps/app_common.h"
+#include "apps/number_format.h"
 #include "apps/structure_output.h"
 #include "plugin/hover_figures.h"
 #include "plugin/model_structure.h"
@@ -133,7 +134,7 @@ void printHoverFigures(std::ostream& out, const FlapModel& model, const HoverFig
 void printInfo(const std::string& path, const FlapModel& model, const HoverFigures& h) {
   const ModelDescription& d = model.getDescription();
   std::ostringstream out;
-  out << std::setprecision(6);
+  out << std::setprecision(kSummaryDigits);
   out << "model " << d.name << " (" << path << ")\n";
   out << "tree:\n  " << d.root_link << "\n";
   printTree(d, d.root_link, 0, out);

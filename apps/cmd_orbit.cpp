@@ -8,6 +8,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/number_format.h"
 #include "apps/periodic_options.h"
 
 namespace flapbody::app {
@@ -20,7 +21,7 @@ struct OrbitCli : PeriodicCliOptions {
 
 void writeCsv(std::ostream& out, const periodic::HoverOrbit& orbit, const periodic::FlowResult& r,
               periodic::FlapVectorField& field) {
-  out << std::setprecision(17) << "time";
+  out << std::setprecision(kRoundTripDigits) << "time";
   for (const auto& n : orbit.state_names) out << "," << n;
   for (int k = 0; k < field.getNumSwitches(); ++k)
     out << ",sigma_" << field.getModel().getWing(field.getSwitchWings()[k]).name;
@@ -54,7 +55,7 @@ void run(const OrbitCli& o) {
     return;
   }
   std::ostringstream out;
-  out << std::setprecision(6);
+  out << std::setprecision(kSummaryDigits);
   out << "hover periodic orbit of " << o.model << " (T = " << orbit.period << " s, " << o.steps
       << " RK4 steps per period, reversals located)\n";
   out << "U = " << orbit.U << " " << describeInputUnit(model)

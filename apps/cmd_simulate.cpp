@@ -144,7 +144,7 @@ SimulationResult runSimulation(const SimulateOptions& o, const FlapModel& model)
   progress.finish();
   if (!currentCapture())  // in-process callers have the steps and reversals in the JSON
     std::cerr << "simulate: " << r.steps_taken << " steps, " << r.reversals << " reversals, "
-              << std::setprecision(3) << wall << " s wall time\n";
+              << formatNumber(wall, 3) << " s wall time\n";
   return r;
 }
 
@@ -202,7 +202,7 @@ void printSummary(const SimulateOptions& o, const SimulatedModel& m, const Simul
   const FlapModel& model = m.model;
   const double U_used = model.getInput(model.getDefaultState()).amplitude;
   std::ostringstream out;
-  out << std::setprecision(5);
+  out << std::setprecision(kTableDigits);
   out << "simulated " << o.cycles << " cycles of " << o.model << " (T = " << r.period * 1e3
       << " ms, accuracy " << o.accuracy << ", init " << o.init;
   if (!o.fix.empty()) {

@@ -11,6 +11,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/number_format.h"
 #include "averaging/adapter/higher_order_hover.h"
 
 namespace flapbody::app {
@@ -102,7 +103,7 @@ void runHigherOrder(const StabilityCli& o, const averaging::OperatingPointChoice
     return;
   }
   std::ostringstream out;
-  out << std::setprecision(5);
+  out << std::setprecision(kTableDigits);
   const MethodWords w = describeMethod(h.trim.options, h.order);
   out << kOrderNames[h.order] << "-order averaged stability of " << o.model << " (method "
       << w.method;
@@ -182,7 +183,7 @@ void run(const StabilityCli& o) {
     return;
   }
   std::ostringstream out;
-  out << std::setprecision(5);
+  out << std::setprecision(kTableDigits);
   const MethodWords w = describeMethod(a.trim.options, 1);
   out << "first-order averaged stability of " << o.model << " (method " << w.method;
   if (w.smoothing) out << ", " << *w.smoothing;

@@ -68,9 +68,9 @@ class SweepProgress {
     std::ostringstream line;
     line << "sweep: " << done << "/" << total_ << " points";
     if (failed) line << " (" << failed << " failed)";
-    line << ", " << std::fixed << std::setprecision(1) << elapsed << " s";
+    line << ", " << formatSeconds(elapsed) << " s";
     if (done_now > 0 && done < total_)
-      line << ", ETA " << std::setprecision(0) << elapsed / done_now * (total_ - done) << " s";
+      line << ", ETA " << formatSeconds(elapsed / done_now * (total_ - done), 0) << " s";
     if (tty)
       std::cerr << "\r" << line.str() << "   " << std::flush;
     else
@@ -141,7 +141,7 @@ void checkSettings(const SweepCli& o, const SweepPlan& plan) {
 
 std::string formatStatusRow(const nlohmann::json& j) {
   std::ostringstream row;
-  row << std::setprecision(6) << std::setw(6) << j["index"].get<int>() << std::setw(14)
+  row << std::setprecision(kSummaryDigits) << std::setw(6) << j["index"].get<int>() << std::setw(14)
       << j["value"].get<double>() << "  ";
   if (j["status"] != "ok") {
     const std::string error = j["error"].get<std::string>();
@@ -225,9 +225,8 @@ void printSweep(const SweepCli& o, const SweepPlan& plan, const Shard& shard, co
   if (shard.given)
     out << "shard " << shard.k << "/" << shard.m << ": " << p.mine.size() << " points\n";
   out << "computed " << n.done << ", already in the journal " << p.mine.size() - p.pending.size()
-      << ", failed " << n.failed_total << " (" << std::fixed << std::setprecision(1) << n.seconds
-      << " s, " << o.jobs << " jobs)\n"
-      << std::defaultfloat;
+      << ", failed " << n.failed_total << " (" << formatSeconds(n.seconds) << " s, " << o.jobs
+      << " jobs)\n";
   if (!o.out.empty()) out << "journal: " << o.out << "\n";
   out << std::setw(6) << "index" << std::setw(14) << "value"
       << "  " << std::setw(13) << "U_trim" << std::setw(13) << "max Re(lam)"

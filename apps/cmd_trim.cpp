@@ -8,6 +8,7 @@
 
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
+#include "apps/number_format.h"
 
 namespace flapbody::app {
 
@@ -27,7 +28,7 @@ void run(const AveragingCliOptions& o) {
     return;
   }
   std::ostringstream out;
-  out << std::setprecision(6);
+  out << std::setprecision(kSummaryDigits);
   const MethodWords w = describeMethod(t.options, 1);
   out << "first-order averaged trim of " << o.model << " (method " << w.method;
   if (w.smoothing) out << ", " << *w.smoothing;

@@ -11,6 +11,10 @@
 //   formatNumber(2.0956e-3, 3)               "0.0021" a table cell: the digits its column needs
 //   formatNumber(0.1, 0)                     "0.1"    0 digits: the shortest round trip
 //   formatComplex(-1.5, -2, 4)               "-1.5 - 2i"
+//   formatSeconds(12.345)                    "12.3"   seconds in a progress line
+//
+// Text streams that print many numbers set their precision once, by purpose: kSummaryDigits,
+// kTableDigits, kRoundTripDigits (never a bare number).
 //
 // NaN and infinities are spelled "nan", "inf", "-inf". JSON output never goes through here:
 // nlohmann-json writes every double so that it reads back exactly.
@@ -48,6 +52,24 @@ inline std::string formatNumber(double x, int significant_digits) {
 /// Digits of a message's derived quantity: enough to tell two values apart by eye, few enough
 /// to read ("1e+12", "0.00201").
 constexpr int kMessageDigits = 6;
+
+/// Significant digits of a command's text summary (info, trim, orbit, a sweep's rows): those of
+/// a message's derived quantity.
+constexpr int kSummaryDigits = kMessageDigits;
+/// Significant digits of a command's text tables (matrices, eigenvalues, derivatives, sampled
+/// states): five tell modes apart and keep an 8 x 8 matrix within a terminal's width.
+constexpr int kTableDigits = 5;
+/// Digits of numbers written as text for a program to read back (CSV time series): every double
+/// round-trips with 17.
+constexpr int kRoundTripDigits = 17;
+
+/// Seconds as progress and summary lines show them: fixed-point with `decimals` decimals
+/// ("12.3").
+inline std::string formatSeconds(double seconds, int decimals = 1) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, seconds);
+  return buf;
+}
 
 inline std::string formatNumber(double x, NumberUse use = NumberUse::Value) {
   switch (use) {

@@ -17,6 +17,10 @@ namespace {
 
 using flapbody::app::formatComplex;
 using flapbody::app::formatNumber;
+using flapbody::app::formatSeconds;
+using flapbody::app::kRoundTripDigits;
+using flapbody::app::kSummaryDigits;
+using flapbody::app::kTableDigits;
 using flapbody::app::NumberUse;
 
 std::string streamed(double v, int digits) {
@@ -76,6 +80,21 @@ TEST(NumberFormat, NonFiniteValuesAreNamed) {
     EXPECT_EQ(formatNumber(std::nan(""), digits), "nan");
   }
   EXPECT_EQ(formatNumber(inf, NumberUse::Message), "inf");
+}
+
+TEST(NumberFormat, SecondsAreFixedPoint) {
+  EXPECT_EQ(formatSeconds(12.345), "12.3");
+  EXPECT_EQ(formatSeconds(0.04), "0.0");
+  EXPECT_EQ(formatSeconds(1234.5, 0), "1234") << "round half to even, as printf";
+  EXPECT_EQ(formatSeconds(59.6, 0), "60");
+}
+
+// A stream set to one of the precision constants prints what formatNumber prints with it: the
+// tables' constants and the formatter agree.
+TEST(NumberFormat, StreamPrecisionConstantsMatchTheFormatter) {
+  for (const int digits : {kSummaryDigits, kTableDigits, kRoundTripDigits})
+    for (const double v : sampleValues())
+      EXPECT_EQ(streamed(v, digits), formatNumber(v, digits)) << v << " at " << digits;
 }
 
 TEST(NumberFormat, ComplexJoinsTheParts) {
