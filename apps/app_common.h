@@ -1,7 +1,6 @@
 #pragma once
 // Shared pieces of the flapbody subcommands: output files (apps/output_file.h), JSON printing,
 // progress on stderr, and loading a model with the options every command shares.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -9,6 +8,7 @@
 #include <ostream>
 #include <string>
 
+#include "apps/cli_fwd.h"
 #include "apps/output_file.h"
 #include "plugin/flap_model.h"
 #include "plugin/hover_figures.h"

@@ -1,5 +1,6 @@
 #include "apps/averaging_options.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <optional>

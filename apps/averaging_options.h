@@ -1,12 +1,12 @@
 #pragma once
 // Options shared by `flapbody trim` and `flapbody stability`, and their JSON writers.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/cli_fwd.h"
 #include "averaging/adapter/averaged_hover.h"
 #include "averaging/adapter/higher_order_hover.h"
 

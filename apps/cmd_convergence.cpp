@@ -8,6 +8,7 @@
 // each method (apps/floquet_comparison.h); with --U the amplitude is k U at factor k instead of
 // a trim. Then the observed order of each row against omega, beside the theorem's
 // (apps/convergence_orders.h).
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <functional>
 #include <iomanip>

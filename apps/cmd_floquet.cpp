@@ -4,6 +4,7 @@
 // neutral directions with their multiplier errors, the verdict, A_floquet = (1/T) log Phi
 // (and in the paper's symmetric coordinates), and the comparison with first-order averaging
 // in multiplier space (apps/floquet_comparison.h).
+#include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
 #include <sstream>

@@ -1,5 +1,6 @@
 // flapbody generate MORPHOLOGY.json -o MODEL.urdf: morphological parameters (docs/theory/MODEL.md
 // §4, docs/MORPHOLOGY.md) to a URDF with exact thin-plate wing inertials and the extension.
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "apps/app_common.h"

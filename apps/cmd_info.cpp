@@ -1,5 +1,6 @@
 // flapbody info MODEL [--json]: the tree, the state, masses and inertias, the wing chord
 // moments and the eq.-19 trim figures (plugin/hover_figures.h).
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <iomanip>
 #include <iostream>

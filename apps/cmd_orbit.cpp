@@ -2,6 +2,7 @@
 // [--threads K] [--json] [--out orbit.csv]: the hover periodic orbit by shooting on the
 // Simbody period map (periodic/adapter/hover_orbit.h): U per wing, the state at t = 0, the
 // periodicity residual, and one period sampled at every RK4 step (--out).
+#include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
 #include <sstream>

@@ -1,6 +1,7 @@
 // flapbody simulate MODEL --cycles N [--U VALUE|eq19] [--init harmonic|rest] [--fix JOINT...]
 //   [--accuracy A] [--out traj.csv] [--json]: Simbody integration with the stroke-reversal
 // events, a CSV time history and the cycle summary (plugin/simulation.h).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iomanip>

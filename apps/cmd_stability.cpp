@@ -5,6 +5,7 @@
 // higher_order_hover.h, series or exact method), at the averaged trim: eigenvalues and modes, the
 // per-term split, the paper's symmetric coordinates; at orders 2-3 also the Magnus
 // convergence figure and A and eigenvalues of every lower order.
+#include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
 #include <sstream>

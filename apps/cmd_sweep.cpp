@@ -5,6 +5,7 @@
 // JSON line per point in an append-only journal (docs/SWEEP.md).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iomanip>

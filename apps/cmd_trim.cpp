@@ -1,6 +1,7 @@
 // flapbody trim MODEL [--method exact|series] [--smoothing ...] [--n N] [--at NAME=VALUE...]
 // [--unknowns U,tau_0,NAME...] [--json]: the first-order averaged trim (Lambda_1(x*; U) = 0, paper
 // eq. 18-19) beside eq. 19.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iomanip>
 #include <iostream>

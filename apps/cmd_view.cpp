@@ -6,6 +6,7 @@
 // --gif/--mp4 draw one of its motions with scripts/view_animation.py.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>

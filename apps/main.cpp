@@ -1,4 +1,5 @@
 // flapbody: flight dynamics of flapping wings (Hassan & Taha, Part II) on Simbody.
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
 

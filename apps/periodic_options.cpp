@@ -1,5 +1,6 @@
 #include "apps/periodic_options.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <iostream>

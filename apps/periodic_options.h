@@ -7,7 +7,6 @@
 //   one uses its own amplitude.
 // --at: guesses of the state at t = 0 (SI units; a cyclic coordinate's value places the orbit).
 // --accuracy: scaled periodicity residual tolerance (default 1e-10).
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_fwd.h"
 #include "apps/floquet_symmetric.h"
 #include "periodic/adapter/flap_period_map.h"
 #include "periodic/adapter/hover_floquet.h"

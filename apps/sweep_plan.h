@@ -9,11 +9,11 @@
 // Every check of the command (range, domain, settings on the unswept model) happens in
 // makeSweepPlan, so a plan built from the same options is the same sweep with the same
 // "sweep" identity, whichever process builds it.
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <string>
 
 #include "apps/averaging_options.h"
+#include "apps/cli_fwd.h"
 #include "apps/sweep_runner.h"
 
 namespace flapbody::app {
