@@ -6,6 +6,7 @@
 // --json document into the capture: everything but Python and the process start.
 #include <benchmark/benchmark.h>
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 

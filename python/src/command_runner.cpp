@@ -1,5 +1,6 @@
 #include "command_runner.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <memory>
 

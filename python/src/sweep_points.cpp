@@ -2,6 +2,7 @@
 
 #include <pybind11/stl.h>
 
+#include <CLI/CLI.hpp>
 #include <memory>
 
 #include "apps/sweep_journal.h"
