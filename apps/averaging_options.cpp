@@ -144,8 +144,6 @@ nlohmann::json toJson(const Eigen::VectorXcd& v) {
   return j;
 }
 
-namespace {
-
 // A point given by the user (--U): where it was evaluated and how far from an equilibrium it
 // is, never under the keys of a solved trim.
 nlohmann::json evaluatedAtJson(const averaging::AveragedTrim& t) {
@@ -162,8 +160,6 @@ nlohmann::json evaluatedAtJson(const averaging::AveragedTrim& t) {
   e["note"] = t.trim.stop_reason;
   return e;
 }
-
-}  // namespace
 
 MethodWords describeMethod(const averaging::FirstOrderOptions& options, int order) {
   MethodWords w;

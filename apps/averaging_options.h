@@ -59,6 +59,8 @@ nlohmann::json toJson(const Eigen::MatrixXd& m);
 nlohmann::json toJson(const Eigen::VectorXd& v);
 nlohmann::json toJson(const Eigen::VectorXcd& v);
 nlohmann::json trimJson(const averaging::AveragedTrim& t);
+/// Where an analysis that was not trimmed was evaluated (trimJson's "evaluated_at").
+nlohmann::json evaluatedAtJson(const averaging::AveragedTrim& t);
 /// The words of an analysis' method, as its JSON ("method", "smoothing", "n", "fields") and its
 /// text both print them: the series construction for the series method only, n for the smoothed
 /// series only, and the fields of the exact method's higher orders (order >= 2).

@@ -17,6 +17,7 @@
 #include "apps/number_format.h"
 #include "apps/report_document.h"
 #include "apps/report_figures.h"
+#include "apps/report_json.h"
 #include "apps/report_render.h"
 #include "apps/report_run.h"
 #include "apps/report_viewer.h"
@@ -79,72 +80,58 @@ void checkPerturbationNames(const FlapModel& model, const std::vector<std::strin
 }
 
 /// Draws the figures (or, with --no-figures, writes only their data) and records them.
-report::FigureResult addFigures(const ReportCli& c, report::ReportData& data) {
+void addFigures(const ReportCli& c, report::Report& data) {
   report::FigureResult figs;
+  const nlohmann::json figure_data = report::reportJson(data).figure_data;
   if (c.no_figures) {
     figs.warning = "figures not drawn: --no-figures";
     writeOutputFile(c.out + "/report_figures_data.json",
-                    [&](std::ostream& s) { s << data.figure_data.dump(1) << "\n"; });
+                    [&](std::ostream& s) { s << figure_data.dump(1) << "\n"; });
   } else {
     std::cerr << "report: figures" << std::endl;
-    figs = report::drawFigures({data.figure_data, c.out, c.python, c.script});
-    data.json["timings_seconds"]["figures"] = figs.seconds;
-    data.json["timings_seconds"]["total"] =
-        data.json["timings_seconds"]["total"].get<double>() + figs.seconds;
+    figs = report::drawFigures({figure_data, c.out, c.python, c.script});
+    data.timings["figures"] = figs.seconds;
+    data.timings["total"] += figs.seconds;
   }
   if (!figs.warning.empty()) std::cerr << "flapbody report: warning: " << figs.warning << "\n";
-  data.json["figures"] = {{"drawn", figs.drawn},
-                          {"warning", figs.warning},
-                          {"python", figs.python},
-                          {"script", figs.script},
-                          {"matplotlib_version", figs.matplotlib_version},
-                          {"data", "report_figures_data.json"}};
-  data.json["settings"]["versions"]["matplotlib"] =
-      figs.matplotlib_version.empty() ? "-" : figs.matplotlib_version;
-  return figs;
+  data.figures = figs;
 }
 
-void addViewer(const ReportCli& c, report::ReportData& data, const report::FigureResult& figs) {
+void addViewer(const ReportCli& c, report::Report& data) {
   if (!data.viewer) return;
   std::cerr << "report: 3-D view" << std::endl;
   try {  // optional like the figures: a build without the three.js bundle still reports
-    data.json["viewer"] = report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
-    data.json["timings_seconds"]["viewer_write"] = data.json["viewer"]["seconds"];
-    data.json["viewer"].erase("seconds");  // timings live under timings_seconds only
+    const report::FigureResult& figs = *data.figures;
+    data.viewer_files = report::writeReportViewer(c.out, *data.viewer, figs.python, figs.script);
+    data.timings["viewer_write"] = data.viewer_files->seconds;
   } catch (const std::exception& e) {
-    data.json["not_available"].push_back({{"section", "3-D view"}, {"reason", e.what()}});
+    data.not_available.push_back({"3-D view", e.what()});
   }
 }
 
-nlohmann::json summaryJson(const ReportCli& c, const report::ReportData& data,
-                           const report::FigureResult& figs) {
+nlohmann::json summaryJson(const ReportCli& c, const report::Report& data,
+                           const nlohmann::json& report_json) {
   nlohmann::json summary;
   summary["out"] = c.out;
   summary["files"] = {"report.html", "report.md", "report.json", "report_figures_data.json"};
-  if (data.json.contains("viewer")) summary["files"].push_back("viewer/index.html");
-  summary["figures"] = figs.drawn;
-  summary["figure_warning"] = figs.warning;
-  summary["not_available"] = data.json["not_available"];
-  summary["timings_seconds"] = data.json["timings_seconds"];
+  if (data.viewer_files) summary["files"].push_back("viewer/index.html");
+  summary["figures"] = data.figures->drawn;
+  summary["figure_warning"] = data.figures->warning;
+  summary["not_available"] = report_json["not_available"];
+  summary["timings_seconds"] = report_json["timings_seconds"];
   return summary;
 }
 
-void printSummary(const ReportCli& c, const report::ReportData& data,
-                  const report::FigureResult& figs) {
-  std::cout << "wrote " << c.out << "/report.html, report.md, report.json (" << figs.drawn.size()
-            << " figures as PNG and SVG)\n";
-  const nlohmann::json& m = data.json["model"];
-  const std::string per = m["wings"].empty() ? " per actuated joint, " : " per wing, ";
-  for (const auto& r : data.json["comparison"]["rows"])
-    std::cout << "  " << r["label"].get<std::string>()
-              << ": U = " << formatNumber(r["U"].get<double>(), 5) << " "
-              << m.value("input_unit", std::string("N m")) << per << r["verdict"].get<std::string>()
-              << "\n";
-  for (const auto& n : data.json["not_available"])
-    std::cout << "  not in this report: " << n["section"].get<std::string>() << " ("
-              << n["reason"].get<std::string>() << ")\n";
-  std::cout << "  total " << formatNumber(data.json["timings_seconds"]["total"].get<double>(), 3)
-            << " s\n";
+void printSummary(const ReportCli& c, const report::Report& data) {
+  std::cout << "wrote " << c.out << "/report.html, report.md, report.json ("
+            << data.figures->drawn.size() << " figures as PNG and SVG)\n";
+  const std::string per = data.model.wings.empty() ? " per actuated joint, " : " per wing, ";
+  for (const auto& r : data.comparison)
+    std::cout << "  " << r.label << ": U = " << formatNumber(r.U, 5) << " " << data.model.input_unit
+              << per << r.verdict << "\n";
+  for (const auto& n : data.not_available)
+    std::cout << "  not in this report: " << n.section << " (" << n.reason << ")\n";
+  std::cout << "  total " << formatNumber(data.timings.at("total"), 3) << " s\n";
 }
 
 void run(ReportCli& c) {
@@ -157,7 +144,7 @@ void run(ReportCli& c) {
   (void)readModelFile(o.model);  // a bad model fails before any folder is touched
   checkPerturbationNames(loadModel(o.model), o.perturbation);
   const bool created = prepareFolder(c.out);
-  report::ReportData data;
+  report::Report data;
   try {
     data = report::calcReport(
         o, [](const std::string& what) { std::cerr << "report: " << what << std::endl; });
@@ -172,17 +159,20 @@ void run(ReportCli& c) {
       throw std::invalid_argument(describeCoordinateError(e));
     }
   }
-  const report::FigureResult figs = addFigures(c, data);
-  addViewer(c, data, figs);
-  const report::Document doc = report::buildReportDocument(data.json, figs.drawn, figs.warning);
-  writeOutputFile(c.out + "/report.json", [&](std::ostream& s) { s << data.json.dump(1) << "\n"; });
+  addFigures(c, data);
+  addViewer(c, data);
+  const report::Document doc =
+      report::buildReportDocument(data, data.figures->drawn, data.figures->warning);
+  const nlohmann::json report_json = report::reportJson(data).report;
+  writeOutputFile(c.out + "/report.json",
+                  [&](std::ostream& s) { s << report_json.dump(1) << "\n"; });
   writeOutputFile(c.out + "/report.md", [&](std::ostream& s) { s << report::renderMarkdown(doc); });
   writeOutputFile(c.out + "/report.html", [&](std::ostream& s) { s << report::renderHtml(doc); });
   if (c.json) {
-    printJson(summaryJson(c, data, figs));
+    printJson(summaryJson(c, data, report_json));
     return;
   }
-  printSummary(c, data, figs);
+  printSummary(c, data);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 
 namespace flapbody::app::report {
 
-HigherOrderSections calcHigherOrderSections(const FlapModel& model, const std::string& path,
+HigherOrderSections calcHigherOrderSections(const FlapModel& model,
                                             averaging::AveragingMethod method,
                                             const std::vector<std::string>& at,
                                             const averaging::AveragedTrim* first_order_trim) {
@@ -22,7 +22,6 @@ HigherOrderSections calcHigherOrderSections(const FlapModel& model, const std::s
     o.order = h.order;
     o.stability = h.stability;
     o.not_available = h.not_available;
-    if (h.stability) o.json = higherOrderStabilityJson(*h.stability, path);
     s.orders.push_back(std::move(o));
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

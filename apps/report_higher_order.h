@@ -11,9 +11,8 @@
 // section, the branch fits and their jets, so `seconds` is their shared time, and each order's
 // system_evaluations counts the shared total up to it.
 //
-//   HigherOrderSections s = calcHigherOrderSections(model, path, method, at, &first_order.trim);
-//   for (const auto& o : s.orders) if (o.stability) use(*o.stability, o.json);
-#include <nlohmann/json.hpp>
+//   HigherOrderSections s = calcHigherOrderSections(model, method, at, &first_order.trim);
+//   for (const auto& o : s.orders) if (o.stability) use(*o.stability);
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,7 +26,6 @@ namespace flapbody::app::report {
 struct HigherOrderSection {
   int order = 2;
   std::optional<averaging::HigherOrderStability> stability;
-  nlohmann::json json;        ///< as `stability --order K --json` (when stability is set)
   std::string not_available;  ///< why this order alone has none
 };
 
@@ -40,7 +38,7 @@ struct HigherOrderSections {
 /// first_order_trim: the first-order trim of the same method and point (calcAveragedTrim with
 /// those settings), or null to solve it again. Throws what calcHigherOrderStabilities throws for
 /// what the orders share.
-HigherOrderSections calcHigherOrderSections(const FlapModel& model, const std::string& path,
+HigherOrderSections calcHigherOrderSections(const FlapModel& model,
                                             averaging::AveragingMethod method,
                                             const std::vector<std::string>& at,
                                             const averaging::AveragedTrim* first_order_trim);

@@ -42,15 +42,23 @@ FloquetSection calcFloquetSection(const FlapModel& model, const std::string& pat
   const std::function<void(const std::string&)> quiet;
   OrbitRun r = solveOrbit(model, o, quiet);
   const periodic::HoverFloquet f = analyzeFloquet(r, o, quiet);
-  s.json = orbitJson(r.orbit);
+  s.model = path;
+  s.orbit = r.orbit;
+  s.floquet = f;
+  s.U_guess_source = r.U_guess_source;
   s.symmetric = calcFloquetSymmetric(f, r.orbit, model.getStructure());
-  s.json.update(floquetJson(f, s.symmetric));
-  s.json["model"] = path;
-  s.json["U_guess_source"] = r.U_guess_source;
   addViewer(s, model, path, r, f);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  s.json["seconds"] = s.seconds;
   return s;
+}
+
+nlohmann::json floquetSectionJson(const FloquetSection& f) {
+  nlohmann::json j = orbitJson(f.orbit);
+  j.update(floquetJson(f.floquet, f.symmetric));
+  j["model"] = f.model;
+  j["U_guess_source"] = f.U_guess_source;
+  j["seconds"] = f.seconds;
+  return j;
 }
 
 AlphaSweep calcFloquetAlphaSweep(const ModelDescription& description,

@@ -8,22 +8,28 @@
 // Figures 1 and 2: A_floquet's A_63 and A_66 in the symmetric coordinates at each alpha_m
 // (where the orbit exists and Phi has a real logarithm; else the point's error says why).
 //
-//   FloquetSection f = calcFloquetSection(model, path);   // f.json (the command's keys)
+//   FloquetSection f = calcFloquetSection(model, path, threads);  // f.orbit, f.floquet
+//   floquetSectionJson(f)                                         // the command's keys
 //   AlphaSweep s = calcFloquetAlphaSweep(description, grid, jobs, progress);
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <memory>
 #include <vector>
 
 #include "apps/floquet_symmetric.h"
 #include "apps/report_sweep.h"
 #include "apps/view_output.h"
+#include "periodic/adapter/hover_floquet.h"
+#include "periodic/adapter/hover_orbit.h"
 #include "plugin/flap_model.h"
 
 namespace flapbody::app::report {
 
 struct FloquetSection {
-  nlohmann::json json;
+  std::string model;  ///< the model's path, as the command writes it
+  periodic::HoverOrbit orbit;
+  periodic::HoverFloquet floquet;
+  std::string U_guess_source;  ///< where the shooting's first U came from
   FloquetSymmetric symmetric;  ///< A_floquet with its error, and its symmetric blocks
   double seconds = 0;
   /// The 3-D view of the orbit and of ten periods along its leading mode (apps/view_output.h),
@@ -33,6 +39,10 @@ struct FloquetSection {
   std::string viewer_note;
   double viewer_seconds = 0;
 };
+
+/// The JSON of `flapbody floquet --compare none --json` (orbitJson and floquetJson) with the
+/// section's time under "seconds".
+nlohmann::json floquetSectionJson(const FloquetSection& f);
 
 /// Throws (ShootingError, SwitchedFlowError, ...) when the orbit cannot be found.
 FloquetSection calcFloquetSection(const FlapModel& model, const std::string& path, int threads);

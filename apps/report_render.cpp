@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "apps/report_json.h"
 #include "apps/report_summary.h"
 
 namespace flapbody::app::report {
@@ -494,8 +495,9 @@ void simulationSection(Document& d, const json& sim, const json& validity, Write
 
 }  // namespace
 
-Document buildReportDocument(const json& report, const std::vector<std::string>& drawn,
+Document buildReportDocument(const Report& typed, const std::vector<std::string>& drawn,
                              const std::string& figure_warning) {
+  const json report = reportJson(typed).report;
   const json& m = report["model"];
   Document d("flapbody report: " + m["name"].get<std::string>());
   Writer w(d, drawn, figure_warning);

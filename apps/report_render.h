@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "apps/report_document.h"
+#include "apps/report_types.h"
 
 namespace flapbody::app::report {
 
 /// The figure base names the report shows, in order (scripts/report_figures.py draws them).
 const std::vector<std::string>& reportFigureNames();
 
-Document buildReportDocument(const nlohmann::json& report, const std::vector<std::string>& drawn,
+Document buildReportDocument(const Report& report, const std::vector<std::string>& drawn,
                              const std::string& figure_warning);
 
 }  // namespace flapbody::app::report

@@ -49,9 +49,10 @@ std::vector<std::string> defaultPerturbation(const ModelStructure& st) {
 
 /// x_bar(0) = x* + dx; `dx` gets the perturbation by coordinate name.
 Eigen::VectorXd perturbTrim(const FlapModel& model, const averaging::AveragedTrim& trim,
-                            const std::vector<std::string>& perturbation, nlohmann::json& dx) {
+                            const std::vector<std::string>& perturbation,
+                            std::map<std::string, double>& dx) {
   Eigen::VectorXd xbar = trim.state;
-  dx = nlohmann::json::object();
+  dx.clear();
   for (const auto& a :
        perturbation.empty() ? defaultPerturbation(model.getStructure()) : perturbation) {
     const auto [name, value] = parseAssignment(a);
@@ -90,40 +91,45 @@ SimulationResult simulateFromAveraged(const FlapModel& model, const Eigen::Vecto
   return simulate(model, s, so);
 }
 
-/// One compared coordinate, full against averaged at t = nT, in deg or mm; `series` gets its
-/// whole full trajectory for the figure.
-nlohmann::json compareCoordinate(const SimulationResult& sim,
-                                 const std::vector<Eigen::VectorXd>& strobe, int i,
-                                 const std::string& name, bool angle, nlohmann::json& series) {
+/// One compared coordinate, full against averaged at t = nT, in deg or mm.
+ComparedCoordinate compareCoordinate(const SimulationResult& sim,
+                                     const std::vector<Eigen::VectorXd>& strobe, int i,
+                                     const std::string& name, bool angle) {
   const double T = sim.period;
   const int cycles = static_cast<int>(strobe.size()) - 1;
   const double unit = angle ? 180 / M_PI : 1e3;  // deg or mm
-  nlohmann::json c;
-  c["name"] = name;
-  c["unit"] = angle ? "deg" : "mm";
-  nlohmann::json full = nlohmann::json::array(), avgd = full, rate_full = full, rate_avg = full;
-  double max_diff = 0;
+  ComparedCoordinate c;
+  c.name = name;
+  c.unit = angle ? "deg" : "mm";
   for (int n = 0; n <= cycles; ++n) {
     const Sample& smp = sim.samples.at(static_cast<size_t>(n * kPerturbedSamplesPerCycle));
-    full.push_back(smp.x[i] * unit);
-    avgd.push_back(strobe[n][i] * unit);
-    max_diff = std::max(max_diff, std::abs(smp.x[i] - strobe[n][i]) * unit);
+    c.full_at_nT.push_back(smp.x[i] * unit);
+    c.averaged_at_nT.push_back(strobe[n][i] * unit);
+    c.max_stroboscopic_difference =
+        std::max(c.max_stroboscopic_difference, std::abs(smp.x[i] - strobe[n][i]) * unit);
     if (n > 0) {
       const Sample& before =
           sim.samples.at(static_cast<size_t>((n - 1) * kPerturbedSamplesPerCycle));
-      rate_full.push_back((smp.x[i] - before.x[i]) / T * unit);
-      rate_avg.push_back((strobe[n][i] - strobe[n - 1][i]) / T * unit);
+      c.cycle_mean_rate_full.push_back((smp.x[i] - before.x[i]) / T * unit);
+      c.cycle_mean_rate_averaged.push_back((strobe[n][i] - strobe[n - 1][i]) / T * unit);
     }
   }
-  c["full_at_nT"] = full;
-  c["averaged_at_nT"] = avgd;
-  c["cycle_mean_rate_full"] = rate_full;
-  c["cycle_mean_rate_averaged"] = rate_avg;
-  c["max_stroboscopic_difference"] = max_diff;
-  series = {{"name", name}, {"unit", c["unit"]}, {"full_at_nT", full}, {"averaged_at_nT", avgd}};
-  series["full"] = nlohmann::json::array();
-  for (const auto& smp : sim.samples) series["full"].push_back(smp.x[i] * unit);
+  for (const auto& smp : sim.samples) c.full.push_back(smp.x[i] * unit);
   return c;
+}
+
+HoverCycle hoverCycle(const CycleSummary& c) {
+  HoverCycle h;
+  h.cycle = c.cycle;
+  h.mean_vertical_force = c.mean_vertical_force;
+  h.weight = c.weight;
+  h.lift_to_weight = c.mean_vertical_force / c.weight;
+  h.climb = c.climb;
+  if (!c.wings.empty()) {
+    h.flap_amplitude_deg = c.wings[0].amplitude * 180 / M_PI;
+    h.flap_mean_deg = c.wings[0].mean * 180 / M_PI;
+  }
+  return h;
 }
 
 }  // namespace
@@ -138,64 +144,41 @@ HoverHistory calcHoverHistory(const FlapModel& model, double cycles, double accu
   so.samples_per_cycle = 100;
   const SimulationResult r = simulate(model, s0, so);
   const auto& names = r.state_names;
-  const std::string flap = model.getNumWings() > 0 ? model.getWing(0).description->flap_joint : "";
+  h.flap_joint = model.getNumWings() > 0 ? model.getWing(0).description->flap_joint : "";
   // The body coordinates of the hover figure by role, whatever the joints are called.
   const ModelStructure& st = model.getStructure();
   const std::vector<int> vertical = st.findRole(CoordinateRole::VerticalTranslation),
                          pitch = st.findRole(CoordinateRole::Pitch);
-  const int i_phi = indexOf(names, flap), i_z = vertical.size() == 1 ? vertical[0] : -1,
+  const int i_phi = indexOf(names, h.flap_joint), i_z = vertical.size() == 1 ? vertical[0] : -1,
             i_theta = pitch.size() == 1 ? pitch[0] : -1;
-  nlohmann::json t = nlohmann::json::array(), phi = t, eta = t, theta = t, z = t, lift = t;
+  if (i_phi >= 0) h.phi_deg.emplace();
+  if (i_theta >= 0) h.theta_deg.emplace();
+  if (i_z >= 0) h.z_mm.emplace();
   for (const auto& s : r.samples) {
-    t.push_back(s.time - r.samples.front().time);
-    if (i_phi >= 0) phi.push_back(s.x[i_phi] * 180 / M_PI);
-    if (!s.eta.empty()) eta.push_back(s.eta[0] * 180 / M_PI);
-    if (i_theta >= 0) theta.push_back(s.x[i_theta] * 180 / M_PI);
-    if (i_z >= 0) z.push_back(s.x[i_z] * 1e3);
+    h.time_s.push_back(s.time - r.samples.front().time);
+    if (i_phi >= 0) h.phi_deg->push_back(s.x[i_phi] * 180 / M_PI);
+    if (!s.eta.empty()) h.eta_deg.push_back(s.eta[0] * 180 / M_PI);
+    if (i_theta >= 0) h.theta_deg->push_back(s.x[i_theta] * 180 / M_PI);
+    if (i_z >= 0) h.z_mm->push_back(s.x[i_z] * 1e3);
     double fz = 0;
     for (const auto& l : s.loads) fz += l.force_in_ground[2];
-    lift.push_back(fz);
+    h.lift_N.push_back(fz);
   }
-  h.series["time_s"] = t;
-  if (i_phi >= 0) h.series["phi_deg"] = phi;
-  h.series["eta_deg"] = eta;
-  if (i_theta >= 0) h.series["theta_deg"] = theta;
-  if (i_z >= 0) h.series["z_mm"] = z;
-  h.series["lift_N"] = lift;
-  h.series["flap_joint"] = flap;
-  h.series["weight_N"] =
+  h.weight_N =
       r.cycles.empty() ? model.getTotalMass() * model.getGravity() : r.cycles.back().weight;
-  h.series["period_s"] = r.period;
-
-  nlohmann::json& j = h.json;
-  j["U"] = model.getInput(model.getDefaultState()).amplitude;
-  j["cycles"] = cycles;
-  j["accuracy"] = accuracy;
-  j["init"] = "harmonic";
-  j["period"] = r.period;
-  j["reversals"] = r.reversals;
-  j["steps"] = r.steps_taken;
-  j["per_cycle"] = nlohmann::json::array();
-  for (const auto& c : r.cycles) {
-    nlohmann::json cj;
-    cj["cycle"] = c.cycle;
-    cj["mean_vertical_force"] = c.mean_vertical_force;
-    cj["weight"] = c.weight;
-    cj["lift_to_weight"] = c.mean_vertical_force / c.weight;
-    cj["climb"] = c.climb;
-    if (!c.wings.empty()) {
-      cj["flap_amplitude_deg"] = c.wings[0].amplitude * 180 / M_PI;
-      cj["flap_mean_deg"] = c.wings[0].mean * 180 / M_PI;
-    }
-    j["per_cycle"].push_back(cj);
-  }
+  h.U = model.getInput(model.getDefaultState()).amplitude;
+  h.cycles = cycles;
+  h.accuracy = accuracy;
+  h.period = r.period;
+  h.reversals = r.reversals;
+  h.steps = r.steps_taken;
+  for (const auto& c : r.cycles) h.per_cycle.push_back(hoverCycle(c));
   if (!r.samples.empty()) {
     const Sample& last = r.samples.back();
-    if (i_theta >= 0) j["final_body_pitch_deg"] = last.x[i_theta] * 180 / M_PI;
-    if (i_z >= 0) j["final_heave_mm"] = last.x[i_z] * 1e3;
+    if (i_theta >= 0) h.final_body_pitch_deg = last.x[i_theta] * 180 / M_PI;
+    if (i_z >= 0) h.final_heave_mm = last.x[i_z] * 1e3;
   }
   h.seconds = seconds(t0);
-  j["seconds"] = h.seconds;
   return h;
 }
 
@@ -205,35 +188,22 @@ PerturbedHover calcPerturbedHover(const FlapModel& model, const averaging::Avera
   const auto t0 = std::chrono::steady_clock::now();
   PerturbedHover p;
   const std::vector<std::string>& names = trim.state_names;
-  nlohmann::json dx;
-  const Eigen::VectorXd xbar = perturbTrim(model, trim, perturbation, dx);
+  const Eigen::VectorXd xbar = perturbTrim(model, trim, perturbation, p.perturbation);
   const std::vector<int> compared = findComparedCoordinates(model);
   const SimulationResult sim = simulateFromAveraged(model, xbar, cycles, accuracy);
-  const double T = sim.period;
+  p.period = sim.period;
   const std::vector<Eigen::VectorXd> strobe =
-      averaging::calcAveragedStroboscope(model, trim, xbar, T, cycles, substeps);
-
-  nlohmann::json& j = p.json;
-  j["perturbation"] = dx;
-  j["cycles"] = cycles;
-  j["rk4_steps_per_period"] = substeps;
-  j["accuracy"] = accuracy;
-  j["U"] = trim.U;
-  j["method"] = averaging::toString(trim.options.method);
-  j["coordinates"] = nlohmann::json::array();
-  p.series["time_s"] = nlohmann::json::array();
-  for (const auto& smp : sim.samples) p.series["time_s"].push_back(smp.time - sim.samples[0].time);
-  p.series["period_s"] = T;
-  p.series["coordinates"] = nlohmann::json::array();
+      averaging::calcAveragedStroboscope(model, trim, xbar, p.period, cycles, substeps);
+  p.cycles = cycles;
+  p.substeps = substeps;
+  p.accuracy = accuracy;
+  p.U = trim.U;
+  p.method = averaging::toString(trim.options.method);
+  for (const auto& smp : sim.samples) p.time_s.push_back(smp.time - sim.samples[0].time);
   const ModelStructure& st = model.getStructure();
-  for (int i : compared) {
-    nlohmann::json series;
-    j["coordinates"].push_back(
-        compareCoordinate(sim, strobe, i, names[i], st.coordinates[i].angle, series));
-    p.series["coordinates"].push_back(series);
-  }
+  for (int i : compared)
+    p.coordinates.push_back(compareCoordinate(sim, strobe, i, names[i], st.coordinates[i].angle));
   p.seconds = seconds(t0);
-  j["seconds"] = p.seconds;
   return p;
 }
 

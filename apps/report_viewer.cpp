@@ -23,26 +23,23 @@ std::uintmax_t folderBytes(const std::string& dir) {
 
 }  // namespace
 
-nlohmann::json writeReportViewer(const std::string& dir, const ViewerContent& content,
-                                 const std::string& python, const std::string& figures_script) {
+ReportViewer writeReportViewer(const std::string& dir, const ViewerContent& content,
+                               const std::string& python, const std::string& figures_script) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
   writeViewerFolder(dir + "/viewer", content);
-  nlohmann::json j;
-  j["page"] = "viewer/index.html";
-  j["bytes"] = folderBytes(dir + "/viewer");
-  j["motions"] = nlohmann::json::array();
+  ReportViewer v;
+  v.page = "viewer/index.html";
+  v.bytes = folderBytes(dir + "/viewer");
   for (const ViewMotion& m : content.motions)
-    j["motions"].push_back(
-        {{"name", m.name}, {"description", m.description}, {"frames", m.frames.size()}});
-  j["still"] = "";
+    v.motions.push_back({m.name, m.description, m.frames.size()});
   const std::string script =
       figures_script.empty()
           ? std::string()
           : (fs::path(figures_script).parent_path() / "view_animation.py").string();
   std::error_code ec;
   if (python.empty() || script.empty() || !fs::exists(script, ec)) {
-    j["still_note"] =
+    v.still_note =
         "no still image: " + std::string(python.empty() ? "no Python with matplotlib"
                                                         : "scripts/view_animation.py not found");
   } else {
@@ -51,11 +48,24 @@ nlohmann::json writeReportViewer(const std::string& dir, const ViewerContent& co
                             shellQuote(dir + "/viewer/motion.js") + " --still " +
                             shellQuote(still) + " --dpi 80";
     if (std::system(cmd.c_str()) == 0 && fs::exists(still, ec))
-      j["still"] = "viewer_first_frame.png";
+      v.still = "viewer_first_frame.png";
     else
-      j["still_note"] = "no still image: " + script + " failed";
+      v.still_note = "no still image: " + script + " failed";
   }
-  j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return v;
+}
+
+nlohmann::json reportViewerJson(const ReportViewer& v) {
+  nlohmann::json j;
+  j["page"] = v.page;
+  j["bytes"] = v.bytes;
+  j["motions"] = nlohmann::json::array();
+  for (const auto& m : v.motions)
+    j["motions"].push_back(
+        {{"name", m.name}, {"description", m.description}, {"frames", m.frames}});
+  j["still"] = v.still;
+  if (v.still_note) j["still_note"] = *v.still_note;
   return j;
 }
 
