@@ -111,10 +111,7 @@ nlohmann::json validityJson(const Validity& v) {
   nlohmann::json validity;
   if (v.epsilon) {
     validity["epsilon"] = *v.epsilon;
-    validity["epsilon_note"] =
-        "flap excursion epsilon = U |b_phi| / omega^2 per wing (rad): the averaged state "
-        "follows the full one stroboscopically only up to O(epsilon); it is not small for this "
-        "model when it is of order 1";
+    validity["epsilon_note"] = kEpsilonNote;
   }
   validity["magnus_condition"] = nlohmann::json::object();
   for (const auto& [key, value] : v.magnus_condition) validity["magnus_condition"][key] = value;

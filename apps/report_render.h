@@ -1,10 +1,10 @@
 #pragma once
-// The report's text: builds the Document (report_document.h) from the report's JSON
-// (report_run.h), so that every number on the HTML page and in the Markdown is a number of the
-// JSON, formatted. Figures that were drawn are shown; missing ones are named with the reason.
+// The report's text: builds the Document (report_document.h) from the typed Report
+// (report_types.h), the same fields reportJson writes (report_json.h), so that every number on
+// the HTML page and in the Markdown is a number of report.json, formatted. Figures that were
+// drawn are shown; missing ones are named with the reason.
 //
-//   Document doc = buildReportDocument(data.json, figures.drawn, figures.warning);
-#include <nlohmann/json.hpp>
+//   Document doc = buildReportDocument(report, figures.drawn, figures.warning);
 #include <string>
 #include <vector>
 

@@ -91,6 +91,12 @@ struct StroboscopicDifference {
   std::string unit;
 };
 
+/// What epsilon means for the averaging (report.json's validity.epsilon_note, and the text).
+inline constexpr const char* kEpsilonNote =
+    "flap excursion epsilon = U |b_phi| / omega^2 per wing (rad): the averaged state "
+    "follows the full one stroboscopically only up to O(epsilon); it is not small for this "
+    "model when it is of order 1";
+
 struct Validity {
   std::optional<std::vector<double>> epsilon;      ///< with wings: the exact trim's epsilon
   std::map<std::string, double> magnus_condition;  ///< by higher-order section key
