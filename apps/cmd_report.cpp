@@ -117,8 +117,11 @@ nlohmann::json summaryJson(const ReportCli& c, const report::Report& data,
   if (data.viewer_files) summary["files"].push_back("viewer/index.html");
   summary["figures"] = data.figures->drawn;
   summary["figure_warning"] = data.figures->warning;
-  summary["not_available"] = report_json["not_available"];
-  summary["timings_seconds"] = report_json["timings_seconds"];
+  summary["not_available"] = nlohmann::json::array();
+  for (const auto& n : data.not_available)
+    summary["not_available"].push_back({{"section", n.section}, {"reason", n.reason}});
+  // The times as report.json has them (its writer names each section's by its path).
+  summary["timings_seconds"] = report_json.at("timings_seconds");
   return summary;
 }
 
