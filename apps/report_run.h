@@ -11,8 +11,10 @@
 //   model            report_model.h      the model summary (`flapbody info`)
 //   trim             report_averaging.h  eq. 19 and the first-order trims of every method
 //   stability        report_averaging.h  A, eigenvalues, modes, symmetric blocks per method
-//   comparison                           eigenvalues and multipliers exp(lambda T) side by side
-//   validity                             epsilon, and what the perturbed hover shows
+//   higher orders    report_higher_order.h orders 2 and 3, series and exact
+//   floquet          report_periodic.h   the periodic orbit, its monodromy and multipliers
+//   comparison       report_comparison.h eigenvalues and multipliers exp(lambda T) side by side
+//   validity                             epsilon, the Magnus condition, the perturbed hover
 //   nondimensional   report_nondimensional.h
 //   alpha_m_sweep    report_sweep.h      A_63, A_66 against alpha_m (Figures 1 and 2)
 //   simulation       report_simulation.h hover time history, perturbed hover
