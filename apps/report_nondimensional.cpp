@@ -9,13 +9,10 @@ namespace flapbody::app::report {
 namespace {
 
 void referenceJson(nlohmann::json& j, const averaging::NondimensionalReference& r) {
-  j["normalization"] =
-      "Sun & Xiong 2005 (J. Exp. Biol. 208:447) / Sun, Wang & Xiong 2007 (J. Exp. Biol. "
-      "210:2714): U_ref = 2 Phi f r_2, length c (mean chord), time c/U_ref, area S_t (both "
-      "wings), force 0.5 rho U_ref^2 S_t, moment 0.5 rho U_ref^2 S_t c";
+  j["normalization"] = kNondimensionalNormalization;
   j["Phi_rad"] = r.Phi;
   j["Phi_deg"] = r.Phi * 180 / M_PI;
-  j["Phi_source"] = "twice the flap excursion epsilon of the averaged trim";
+  j["Phi_source"] = kNondimensionalPhiSource;
   j["frequency"] = r.f;
   j["r_2"] = r.r2;
   j["R"] = r.R;
@@ -53,10 +50,7 @@ nlohmann::json nondimensionalJson(const averaging::NondimensionalDerivatives& n)
   j["A_plus_error"] = toJson(n.A_plus.error);
   j["eigenvalues_plus"] = toJson(n.eigenvalues_plus);
   j["derivatives"] = derivativesJson(n.derivatives);
-  j["derivatives_note"] =
-      "Z_y = m_v A(w, y), M_y = I_y A(q, y) from the averaged Jacobian (exact pullback); the "
-      "rows of A include the inertial coupling with the flapping wings, so these are effective "
-      "derivatives of the averaged body motion";
+  j["derivatives_note"] = kNondimensionalDerivativesNote;
   return j;
 }
 
