@@ -125,6 +125,7 @@ nlohmann::json comparisonRows(const std::vector<AveragedComparison>& cs, const O
 nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base, double k,
                            const std::vector<std::string>& methods,
                            const std::function<void(const std::string&)>& progress,
+                           const std::shared_ptr<averaging::BranchFitPool>& fits,
                            ObservedOrderTable& orders, std::ostream& out) {
   ModelDescription d = base;
   d.stroke->frequency *= k;
@@ -146,7 +147,7 @@ nlohmann::json studyFactor(const ConvergenceCli& o, const ModelDescription& base
   OrbitRun r = solveOrbit(model, o, progress, U);
   const periodic::HoverFloquet f = analyzeFloquet(r, o, progress);
   const auto cs =
-      compareWithAveraging(model, r.orbit, f, methods, parseAssignments(o.at), progress);
+      compareWithAveraging(model, r.orbit, f, methods, parseAssignments(o.at), progress, fits);
   nlohmann::json row;
   row["omega_factor"] = k;
   row["frequency"] = d.stroke->frequency;
@@ -183,7 +184,11 @@ void run(const ConvergenceCli& o) {
       << "  "
       << "method/point: U_avg/U_orbit-1, max rel |lambda - lambda_F| (non-neutral modes)\n";
   out << "(" << kInputScaling << ")\n";
-  for (double k : factors) rows.push_back(studyFactor(o, base, k, methods, progress, orders, out));
+  // The branch fields do not depend on the stroke frequency: a fit about the same positions (the
+  // averaged trim's, the same at every factor) serves every factor.
+  const auto fits = std::make_shared<averaging::BranchFitPool>();
+  for (double k : factors)
+    rows.push_back(studyFactor(o, base, k, methods, progress, fits, orders, out));
   const std::vector<ObservedOrder> observed = orders.calcOrders();
   out << formatObservedOrders(observed);
   nlohmann::json j;

@@ -65,11 +65,10 @@ void setStability(const averaging::StabilityResult& st, double U, const Eigen::V
 // computed (a higher-order balance without a root, a trim that fails) is reported as not
 // available with its reason: it is one optional comparison and must not take the orbit and its
 // multipliers down with it.
-std::vector<AveragedComparison> compareAtPoint(const FlapModel& model,
-                                               const periodic::HoverOrbit& orbit,
-                                               const Eigen::VectorXcd& mu,
-                                               const std::string& method, const std::string& point,
-                                               const CoordinateValues& positions) {
+std::vector<AveragedComparison> compareAtPoint(
+    const FlapModel& model, const periodic::HoverOrbit& orbit, const Eigen::VectorXcd& mu,
+    const std::string& method, const std::string& point, const CoordinateValues& positions,
+    const std::shared_ptr<averaging::BranchFitPool>& fits) {
   const averaging::AveragingSettings s = makeComparisonSettings(orbit, method, point, positions);
   std::vector<AveragedComparison> rows;
   for (int order : averagingOrders()) rows.push_back(makeRow(order, method, point));
@@ -95,6 +94,7 @@ std::vector<AveragedComparison> compareAtPoint(const FlapModel& model,
   if (higher.empty()) return rows;
   averaging::HigherOrderSettings hs;  // the higher orders at the same operating point and U
   hs.averaging = s;
+  hs.fit.pool = fits;
   std::vector<averaging::HigherOrderAtOrder> hr;
   try {
     hr = averaging::calcHigherOrderStabilities(model, hs, higher, &a.trim);
@@ -123,7 +123,9 @@ std::vector<AveragedComparison> compareAtPoint(const FlapModel& model,
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
-    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress) {
+    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress,
+    std::shared_ptr<averaging::BranchFitPool> fits) {
+  if (!fits) fits = std::make_shared<averaging::BranchFitPool>();
   const CoordinateValues positions = positionGuesses(model, guesses);
   Eigen::VectorXcd mu(floquet.analysis.multipliers.size());
   for (size_t i = 0; i < floquet.analysis.multipliers.size(); ++i)
@@ -133,7 +135,7 @@ std::vector<AveragedComparison> compareWithAveraging(
   for (const std::string& method : methods)
     for (const std::string point : {"orbit_t0", "averaged_trim"}) {
       if (progress) progress("comparison: " + method + " averaging at " + point + ", orders 1-3");
-      for (auto& r : compareAtPoint(model, orbit, mu, method, point, positions)) {
+      for (auto& r : compareAtPoint(model, orbit, mu, method, point, positions, fits)) {
         if (progress && !r.not_available.empty())
           progress("comparison: order " + std::to_string(r.order) +
                    " not available: " + r.not_available);

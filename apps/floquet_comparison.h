@@ -18,14 +18,18 @@
 // Lambda_k) (averaging/adapter/higher_order_hover.h; the exact method's higher orders are the
 // exact pullback of the branch fields). The orders of one method and point are one computation
 // (calcHigherOrderStabilities: one first-order trim, one set of branch fits and jets, and at
-// the orbit's t = 0 state, where U is given, one third-order analysis for orders 2 and 3). Where a
-// method refuses a point (std::invalid_argument from the higher-order analysis) the comparison
-// carries the reason in not_available and no matrices.
+// the orbit's t = 0 state, where U is given, one third-order analysis for orders 2 and 3); the
+// two methods at one point share their branch fits (averaging/core/branch_jet_model.h
+// BranchFitPool: the fields and the positions are the same, only the velocity centres differ).
+// Where a method refuses a point (std::invalid_argument from the higher-order analysis) the
+// comparison carries the reason in not_available and no matrices.
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "averaging/adapter/averaged_hover.h"
+#include "averaging/core/branch_jet_model.h"
 #include "periodic/adapter/hover_floquet.h"
 #include "periodic/adapter/hover_orbit.h"
 
@@ -53,11 +57,15 @@ std::vector<int> averagingOrders();
 
 /// Comparisons for each method in `methods` ("series", "exact") and both operating points.
 /// guesses: the orbit's guesses by coordinate name; those of positions are held at the averaged
-/// trim. progress: one line per computation.
+/// trim. progress: one line per computation. fits: the branch fits of the higher orders, shared
+/// by the methods at a point and kept for the caller's next call (a frequency study: the
+/// averaged trim keeps its positions at every factor, and the fields do not depend on the
+/// frequency); null: a pool for this call alone.
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,
-    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress);
+    const CoordinateValues& guesses, const std::function<void(const std::string&)>& progress,
+    std::shared_ptr<averaging::BranchFitPool> fits = nullptr);
 
 nlohmann::json comparisonJson(const std::vector<AveragedComparison>& c,
                               const periodic::HoverFloquet& floquet);

@@ -25,12 +25,16 @@
 //   JetField z = m.makeDriftJet(space, x, false), y = m.makeControlJet(space, x, false);
 #include <Eigen/Dense>
 #include <map>
+#include <memory>
+#include <tuple>
 #include <vector>
 
 #include "averaging/core/switched_mechanical_system.h"
 #include "averaging/core/taylor_jet.h"
 
 namespace flapbody::averaging {
+
+class BranchFitPool;
 
 struct BranchJetModelOptions {
   int fit_degree = 8;
@@ -45,6 +49,10 @@ struct BranchJetModelOptions {
   /// than this times the largest |value|.
   double irrelevance_tolerance = 1e-12;
   unsigned seed = 20240611;
+  /// Fits kept across computations on the same branch fields (BranchFitPool); null: every
+  /// BranchJetModelSet fits its own. Not a number of the fit: two options that differ only here
+  /// give the same fit.
+  std::shared_ptr<BranchFitPool> pool;
 };
 
 class BranchJetModel {
@@ -114,8 +122,36 @@ class BranchJetModel {
   long evaluations_ = 0;
 };
 
+/// Branch fits shared between computations on the same branch fields: the series and the exact
+/// averaging at one operating point, or one operating point at several stroke frequencies (Z and
+/// Y do not depend on the input, only the trimmed amplitude and the point's velocities do). A
+/// fit is found by its branch, the positions of its centre (equal, not near) and the numbers of its
+/// options. The velocities of its centre may differ from the asking set's: each field is exactly
+/// quadratic in u, so a fit about other velocities is the same polynomial to rounding (the jets
+/// expand about the fit's own getVelocityCentre). Whoever passes one pool to several systems
+/// vouches that their branch fields are the same.
+///   auto pool = std::make_shared<BranchFitPool>();  options.pool = pool;
+///   BranchJetModelSet a(sys, x1, options), b(sys, x2, options);  // x1, x2: the same positions
+///   a.get(sigma); b.get(sigma);  // one fit: b.getEvaluations() == 0
+class BranchFitPool {
+ public:
+  /// The pooled fit of branch sigma about the positions q with these options, or nullptr.
+  const BranchJetModel* find(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+                             const BranchJetModelOptions& options) const;
+  void add(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+           const BranchJetModelOptions& options, const BranchJetModel& model);
+  std::size_t size() const { return fits_.size(); }
+
+ private:
+  using Key = std::tuple<std::vector<int>, std::vector<double>, std::vector<double>>;
+  static Key makeKey(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+                     const BranchJetModelOptions& options);
+  std::map<Key, BranchJetModel> fits_;
+};
+
 /// The fits of the branches a computation visits, made lazily (once per branch) at one point
-/// x_fit (dimension n): what the series and the exact higher-order averagings share.
+/// x_fit (dimension n): what the series and the exact higher-order averagings share. With
+/// options.pool a branch already fitted at x_fit's positions is taken from the pool.
 class BranchJetModelSet {
  public:
   BranchJetModelSet(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x_fit,
@@ -125,9 +161,9 @@ class BranchJetModelSet {
   const Eigen::VectorXd& getFitState() const { return x_fit_; }
   /// The branches fitted so far, in branch order.
   std::vector<std::vector<int>> getBranches() const;
-  /// Over the branches fitted so far: system evaluations, and the largest quadratic deviation
-  /// and fit residual.
-  long getEvaluations() const;
+  /// System evaluations of the fits this set made (a fit taken from the pool costs none); over
+  /// every branch it holds, the largest quadratic deviation and fit residual.
+  long getEvaluations() const { return evaluations_; }
   double getQuadraticDeviation() const;
   double getFitResidual() const;
 
@@ -136,6 +172,7 @@ class BranchJetModelSet {
   Eigen::VectorXd x_fit_;
   BranchJetModelOptions options_;
   std::map<std::vector<int>, BranchJetModel> models_;
+  long evaluations_ = 0;
 };
 
 }  // namespace flapbody::averaging
