@@ -184,8 +184,8 @@ void run(const ConvergenceCli& o) {
       << "  "
       << "method/point: U_avg/U_orbit-1, max rel |lambda - lambda_F| (non-neutral modes)\n";
   out << "(" << kInputScaling << ")\n";
-  // The branch fields do not depend on the stroke frequency: a fit about the same positions (the
-  // averaged trim's, the same at every factor) serves every factor.
+  // The branch fields do not depend on the stroke frequency: a fit about the same state (the
+  // averaged trim's, the same at every factor at a fixed U / omega) serves every factor.
   const auto fits = std::make_shared<averaging::BranchFitPool>();
   for (double k : factors)
     rows.push_back(studyFactor(o, base, k, methods, progress, fits, orders, out));

@@ -18,9 +18,10 @@
 // Lambda_k) (averaging/adapter/higher_order_hover.h; the exact method's higher orders are the
 // exact pullback of the branch fields). The orders of one method and point are one computation
 // (calcHigherOrderStabilities: one first-order trim, one set of branch fits and jets, and at
-// the orbit's t = 0 state, where U is given, one third-order analysis for orders 2 and 3); the
-// two methods at one point share their branch fits (averaging/core/branch_jet_model.h
-// BranchFitPool: the fields and the positions are the same, only the velocity centres differ).
+// the orbit's t = 0 state, where U is given, one third-order analysis for orders 2 and 3). Branch
+// fits about the same state are made once (averaging/core/branch_jet_model.h BranchFitPool): the
+// two methods at the orbit's t = 0 state (the averaged trims of the two methods have different
+// velocities: each its own fits).
 // Where a method refuses a point (std::invalid_argument from the higher-order analysis) the
 // comparison carries the reason in not_available and no matrices.
 #include <memory>
@@ -58,9 +59,9 @@ std::vector<int> averagingOrders();
 /// Comparisons for each method in `methods` ("series", "exact") and both operating points.
 /// guesses: the orbit's guesses by coordinate name; those of positions are held at the averaged
 /// trim. progress: one line per computation. fits: the branch fits of the higher orders, shared
-/// by the methods at a point and kept for the caller's next call (a frequency study: the
-/// averaged trim keeps its positions at every factor, and the fields do not depend on the
-/// frequency); null: a pool for this call alone.
+/// where the fit's state is the same and kept for the caller's next call (a frequency study: the
+/// averaged trim is the same state at every factor at a fixed U / omega, and the fields do not
+/// depend on the frequency); null: a pool for this call alone.
 std::vector<AveragedComparison> compareWithAveraging(
     const FlapModel& model, const periodic::HoverOrbit& orbit,
     const periodic::HoverFloquet& floquet, const std::vector<std::string>& methods,

@@ -430,23 +430,25 @@ BranchJetModel::QuadraticJets BranchJetModel::makeQuadraticJets(const JetSpace& 
   return out;
 }
 
-BranchFitPool::Key BranchFitPool::makeKey(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+BranchFitPool::Key BranchFitPool::makeKey(const std::vector<int>& sigma,
+                                          const Eigen::VectorXd& x_star,
                                           const BranchJetModelOptions& o) {
   return {sigma,
-          std::vector<double>(q.data(), q.data() + q.size()),
+          std::vector<double>(x_star.data(), x_star.data() + x_star.size()),
           {double(o.fit_degree), double(o.check_degree), o.radius, o.oversampling, o.velocity_step,
            o.irrelevance_tolerance, double(o.seed)}};
 }
 
-const BranchJetModel* BranchFitPool::find(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+const BranchJetModel* BranchFitPool::find(const std::vector<int>& sigma,
+                                          const Eigen::VectorXd& x_star,
                                           const BranchJetModelOptions& options) const {
-  const auto it = fits_.find(makeKey(sigma, q, options));
+  const auto it = fits_.find(makeKey(sigma, x_star, options));
   return it == fits_.end() ? nullptr : &it->second;
 }
 
-void BranchFitPool::add(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+void BranchFitPool::add(const std::vector<int>& sigma, const Eigen::VectorXd& x_star,
                         const BranchJetModelOptions& options, const BranchJetModel& model) {
-  fits_.insert_or_assign(makeKey(sigma, q, options), model);
+  fits_.insert_or_assign(makeKey(sigma, x_star, options), model);
 }
 
 BranchJetModelSet::BranchJetModelSet(const SwitchedMechanicalSystem& sys,
@@ -457,13 +459,12 @@ BranchJetModelSet::BranchJetModelSet(const SwitchedMechanicalSystem& sys,
 const BranchJetModel& BranchJetModelSet::get(const std::vector<int>& sigma) {
   auto it = models_.find(sigma);
   if (it != models_.end()) return it->second;
-  const Eigen::VectorXd q = x_fit_.head(sys_.nq);
   if (options_.pool)
-    if (const BranchJetModel* shared = options_.pool->find(sigma, q, options_))
+    if (const BranchJetModel* shared = options_.pool->find(sigma, x_fit_, options_))
       return models_.emplace(sigma, *shared).first->second;
   BranchJetModel m = BranchJetModel::fit(sys_, sigma, x_fit_, options_);
   evaluations_ += m.getEvaluations();
-  if (options_.pool) options_.pool->add(sigma, q, options_, m);
+  if (options_.pool) options_.pool->add(sigma, x_fit_, options_, m);
   return models_.emplace(sigma, std::move(m)).first->second;
 }
 

@@ -124,34 +124,34 @@ class BranchJetModel {
 
 /// Branch fits shared between computations on the same branch fields: the series and the exact
 /// averaging at one operating point, or one operating point at several stroke frequencies (Z and
-/// Y do not depend on the input, only the trimmed amplitude and the point's velocities do). A
-/// fit is found by its branch, the positions of its centre (equal, not near) and the numbers of its
-/// options. The velocities of its centre may differ from the asking set's: each field is exactly
-/// quadratic in u, so a fit about other velocities is the same polynomial to rounding (the jets
-/// expand about the fit's own getVelocityCentre). Whoever passes one pool to several systems
-/// vouches that their branch fields are the same.
+/// Y do not depend on the input, only the trimmed amplitude does). A fit is found by its branch,
+/// its centre (positions and velocities, equal, not near) and the numbers of its options, so a
+/// pooled fit is the fit the asking set would have made, bit for bit. (A fit about other
+/// velocities at the same positions is the same polynomial only to rounding, which can flip a
+/// tie downstream, such as two modes matched at equal cost: it is not shared.) Whoever passes
+/// one pool to several systems vouches that their branch fields are the same.
 ///   auto pool = std::make_shared<BranchFitPool>();  options.pool = pool;
-///   BranchJetModelSet a(sys, x1, options), b(sys, x2, options);  // x1, x2: the same positions
+///   BranchJetModelSet a(sys, x, options), b(sys, x, options);
 ///   a.get(sigma); b.get(sigma);  // one fit: b.getEvaluations() == 0
 class BranchFitPool {
  public:
-  /// The pooled fit of branch sigma about the positions q with these options, or nullptr.
-  const BranchJetModel* find(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+  /// The pooled fit of branch sigma about x_star (dimension n) with these options, or nullptr.
+  const BranchJetModel* find(const std::vector<int>& sigma, const Eigen::VectorXd& x_star,
                              const BranchJetModelOptions& options) const;
-  void add(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+  void add(const std::vector<int>& sigma, const Eigen::VectorXd& x_star,
            const BranchJetModelOptions& options, const BranchJetModel& model);
   std::size_t size() const { return fits_.size(); }
 
  private:
   using Key = std::tuple<std::vector<int>, std::vector<double>, std::vector<double>>;
-  static Key makeKey(const std::vector<int>& sigma, const Eigen::VectorXd& q,
+  static Key makeKey(const std::vector<int>& sigma, const Eigen::VectorXd& x_star,
                      const BranchJetModelOptions& options);
   std::map<Key, BranchJetModel> fits_;
 };
 
 /// The fits of the branches a computation visits, made lazily (once per branch) at one point
 /// x_fit (dimension n): what the series and the exact higher-order averagings share. With
-/// options.pool a branch already fitted at x_fit's positions is taken from the pool.
+/// options.pool a branch already fitted about x_fit is taken from the pool.
 class BranchJetModelSet {
  public:
   BranchJetModelSet(const SwitchedMechanicalSystem& sys, const Eigen::VectorXd& x_fit,

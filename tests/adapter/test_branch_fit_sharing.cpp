@@ -2,8 +2,8 @@
 // as `flapbody convergence` shares them between its factors): the hawkmoth's branch fields Z and
 // Y do not depend on the stroke frequency (only the input does), so the exact second-order
 // analysis at the paper point at twice the frequency, with the fits of the first frequency from
-// the pool, makes no fit evaluation and gives the trim U and A_2nd of a private fit within the
-// error estimates.
+// the pool (the paper point's trimmed velocities are the same at a fixed U / omega), makes no fit
+// evaluation and gives the trim U and A_2nd of a private fit.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -73,8 +73,8 @@ TEST(BranchFitSharing, SharedFitGivesThePrivateFitsAnalysis) {
   // The fits came from the pool: only the first-order trim evaluated the model.
   EXPECT_EQ(shared.system_evaluations, shared.first_order_trim.system_evaluations);
   EXPECT_GT(own.system_evaluations, own.first_order_trim.system_evaluations);
-  // The trim (the two fits differ by rounding: so do the balances) and A_2nd of the private
-  // fit, within A's error estimates.
+  // The trim and A_2nd of the private fit (the same fit: bit for bit; at most within A's error
+  // estimates).
   EXPECT_NEAR(shared.trim.U, own.trim.U, kSameBalanceTolerance * own.trim.U);
   const Eigen::MatrixXd& A = own.A_by_order[1].value;
   const Eigen::MatrixXd& E = own.A_by_order[1].error;

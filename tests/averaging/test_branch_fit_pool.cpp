@@ -1,8 +1,7 @@
 // Branch fits shared through a BranchFitPool (branch_jet_model.h): a set that asks for a branch
-// already fitted at the same positions takes it from the pool without evaluating the system, even
-// about other velocities, and its jets are those of a private fit about its own velocities (the
-// fields are exactly quadratic in u) and of the closed-form field; other positions or other fit
-// options fit again.
+// already fitted about the same centre takes it from the pool without evaluating the system, and
+// its jets are those of a private fit, bit for bit, and of the closed-form field; other positions,
+// other velocities, other fit options or another branch fit again.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,8 +13,6 @@ namespace fa = flapbody::averaging;
 
 namespace {
 
-// Two rounding-level evaluations of the same exact quadratic in u, relative to the largest entry.
-constexpr double kRoundingTolerance = 1e-11;
 // The q-fit (degree 8 on a box of +-0.3) against the closed form.
 constexpr double kFitTolerance = 1e-8;
 
@@ -50,24 +47,20 @@ Eigen::VectorXd state(double z, double phi, double w, double u) {
   return x;
 }
 
-// Largest |a - b| over the coefficients of two jet fields, relative to the largest of a.
-double relativeDistance(const fa::JetField& a, const fa::JetField& b) {
-  double d = 0, m = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    d = std::max(d, (a[i].getCoefficients() - b[i].getCoefficients()).cwiseAbs().maxCoeff());
-    m = std::max(m, a[i].getCoefficients().cwiseAbs().maxCoeff());
-  }
-  return d / m;
+bool sameCoefficients(const fa::JetField& a, const fa::JetField& b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].getCoefficients() != b[i].getCoefficients()) return false;
+  return true;
 }
 
 }  // namespace
 
-TEST(BranchFitPool, SamePositionsShareTheFitAboutOtherVelocities) {
+TEST(BranchFitPool, TheSameCentreSharesTheFit) {
   long evaluations = 0;
   const fa::SwitchedMechanicalSystem sys = makeOneWing(&evaluations);
   fa::BranchJetModelOptions shared;
   shared.pool = std::make_shared<fa::BranchFitPool>();
-  const Eigen::VectorXd x1 = state(0.1, -0.2, 0.0, 0.0), x2 = state(0.1, -0.2, 0.3, 0.5);
+  const Eigen::VectorXd x1 = state(0.1, -0.2, 0.3, 0.5), x2 = x1;
   fa::BranchJetModelSet first(sys, x1, shared), second(sys, x2, shared);
   first.get({1});
   const long after_first = evaluations;
@@ -78,26 +71,24 @@ TEST(BranchFitPool, SamePositionsShareTheFitAboutOtherVelocities) {
   EXPECT_EQ(second.getEvaluations(), 0);
   EXPECT_EQ(shared.pool->size(), 1u);
 
-  // The same jets as a private fit about x2's own velocities, and as the closed form.
+  // The jets of a private fit, and the closed form.
   fa::BranchJetModelSet alone(sys, x2, fa::BranchJetModelOptions{});
   const fa::BranchJetModel& own = alone.get({1});
   EXPECT_GT(alone.getEvaluations(), 0);
   const fa::JetSpace space(4, 3);
   const Eigen::VectorXd x = state(0.1, -0.2, -0.4, 0.7);
   for (bool check : {false, true}) {
-    EXPECT_LT(
-        relativeDistance(own.makeDriftJet(space, x, check), pooled.makeDriftJet(space, x, check)),
-        kRoundingTolerance);
-    EXPECT_LT(relativeDistance(own.makeControlJet(space, x, check),
-                               pooled.makeControlJet(space, x, check)),
-              kRoundingTolerance);
+    EXPECT_TRUE(
+        sameCoefficients(own.makeDriftJet(space, x, check), pooled.makeDriftJet(space, x, check)));
+    EXPECT_TRUE(sameCoefficients(own.makeControlJet(space, x, check),
+                                 pooled.makeControlJet(space, x, check)));
   }
   const Eigen::VectorXd f = sys.evaluate(x, {1}, 0.0, fa::SpeedModel::Branch);
   const fa::JetField z = pooled.makeDriftJet(space, x, false);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(z[i].getValue(), f[i], kFitTolerance) << i;
 }
 
-TEST(BranchFitPool, OtherPositionsOrOptionsFitAgain) {
+TEST(BranchFitPool, OtherPositionsVelocitiesOptionsOrBranchesFitAgain) {
   long evaluations = 0;
   const fa::SwitchedMechanicalSystem sys = makeOneWing(&evaluations);
   fa::BranchJetModelOptions options;
@@ -107,6 +98,9 @@ TEST(BranchFitPool, OtherPositionsOrOptionsFitAgain) {
   fa::BranchJetModelSet moved(sys, state(0.1, -0.25, 0, 0), options);
   moved.get({1});
   EXPECT_GT(moved.getEvaluations(), 0);
+  fa::BranchJetModelSet other_velocities(sys, state(0.1, -0.2, 0.2, -0.1), options);
+  other_velocities.get({1});
+  EXPECT_GT(other_velocities.getEvaluations(), 0);
   fa::BranchJetModelOptions lower = options;
   lower.fit_degree = 7;
   fa::BranchJetModelSet other_degree(sys, state(0.1, -0.2, 0, 0), lower);
@@ -115,10 +109,10 @@ TEST(BranchFitPool, OtherPositionsOrOptionsFitAgain) {
   fa::BranchJetModelSet other_branch(sys, state(0.1, -0.2, 0, 0), options);
   other_branch.get({-1});
   EXPECT_GT(other_branch.getEvaluations(), 0);
-  EXPECT_EQ(options.pool->size(), 4u);
+  EXPECT_EQ(options.pool->size(), 5u);
   // Each of them again: every one from the pool.
   const long before = evaluations;
-  fa::BranchJetModelSet again(sys, state(0.1, -0.25, 0.2, -0.1), options);
+  fa::BranchJetModelSet again(sys, state(0.1, -0.25, 0, 0), options);
   again.get({1});
   fa::BranchJetModelSet again_lower(sys, state(0.1, -0.2, 0, 0), lower);
   again_lower.get({1});
