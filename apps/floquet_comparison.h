@@ -19,9 +19,9 @@
 // exact pullback of the branch fields). The orders of one method and point are one computation
 // (calcHigherOrderStabilities: one first-order trim, one set of branch fits and jets, and at
 // the orbit's t = 0 state, where U is given, one third-order analysis for orders 2 and 3). Branch
-// fits about the same state are made once (averaging/core/branch_jet_model.h BranchFitPool);
-// the two methods' states differ in their velocities at both points, so each fits its own, and
-// the pool pays off across calls (the frequency study's averaged trim).
+// fits about the same state are made once (averaging/core/branch_jet_model.h BranchFitPool): the
+// two methods at the orbit's t = 0 state share theirs; their averaged trims differ in the
+// velocities, and each fits its own.
 // Where a method refuses a point (std::invalid_argument from the higher-order analysis) the
 // comparison carries the reason in not_available and no matrices.
 #include <memory>
