@@ -47,11 +47,11 @@ void run(const OrbitCli& o) {
     periodic::FlapVectorField field = r.map->getField();
     writeOutputFile(o.out, [&](std::ostream& out) { writeCsv(out, orbit, sampled, field); });
   }
-  nlohmann::json j = orbitJson(orbit);
-  j["model"] = o.model;
-  j["U_guess_source"] = r.U_guess_source;
-  j["steps_per_period"] = o.steps;
   if (o.json) {
+    nlohmann::json j = orbitJson(orbit);
+    j["model"] = o.model;
+    j["U_guess_source"] = r.U_guess_source;
+    j["steps_per_period"] = o.steps;
     printJson(j);
     return;
   }
@@ -64,7 +64,7 @@ void run(const OrbitCli& o) {
       << orbit.U_guess << " from " << r.U_guess_source << ")\n";
   out << orbit.structure.symmetry_note << "\n";
   out << "cyclic:";
-  for (const auto& c : j["cyclic"]) out << " " << c.get<std::string>();
+  for (int c : orbit.structure.cyclic) out << " " << orbit.state_names[c];
   if (orbit.structure.cyclic.empty()) out << " none";
   out << "\nstate at t = 0 and periodicity residual x(T) - x(0):\n";
   for (size_t i = 0; i < orbit.state_names.size(); ++i)
