@@ -20,6 +20,7 @@
 #include "apps/averaging_options.h"
 #include "apps/convergence_orders.h"
 #include "apps/floquet_comparison.h"
+#include "apps/number_format.h"
 #include "apps/periodic_options.h"
 #include "plugin/model_description.h"
 #include "plugin/model_error.h"
@@ -178,7 +179,7 @@ void run(const ConvergenceCli& o) {
   nlohmann::json rows = nlohmann::json::array();
   ObservedOrderTable orders;
   std::ostringstream out;
-  out << std::setprecision(4);
+  out << std::setprecision(kStudyDigits);
   out << "frequency study of " << o.model << " (averaging orders 1-3 against Floquet)\n";
   out << std::setw(7) << "factor" << std::setw(10) << "f [Hz]" << std::setw(12) << "U_orbit"
       << std::setw(10) << "epsilon" << std::setw(11) << "max|mu|"

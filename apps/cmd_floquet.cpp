@@ -12,6 +12,7 @@
 #include "apps/app_common.h"
 #include "apps/averaging_options.h"
 #include "apps/floquet_comparison.h"
+#include "apps/number_format.h"
 #include "apps/periodic_options.h"
 
 namespace flapbody::app {
@@ -61,20 +62,19 @@ void run(const FloquetCli& o) {
   }
   const auto& a = f.analysis;
   std::ostringstream out;
-  out << std::setprecision(6);
+  out << std::setprecision(kSummaryDigits);
   out << "Floquet analysis of " << o.model << " on its hover orbit (U = " << r.orbit.U << " "
       << describeInputUnit(model) << (r.orbit.trimmed ? ", trimmed" : "")
       << ", T = " << r.orbit.period << " s)\n";
   out << "monodromy: " << f.steps << " RK4 steps per period; step study:";
   for (const auto& e : f.study.entries)
-    out << " " << e.steps << (e.difference > 0 ? " (max|dPhi| " : "") << std::setprecision(3)
+    out << " " << e.steps << (e.difference > 0 ? " (max|dPhi| " : "")
         << (e.difference > 0 ? std::to_string(e.difference) +
                                    (e.observed_order > 0  // undefined (0) for the first difference
                                         ? ", order " + std::to_string(e.observed_order)
                                         : std::string()) +
                                    ")"
-                             : "")
-        << std::setprecision(6);
+                             : "");
   out << "\nintegration error of Phi " << f.integration_error << "\nmultipliers:\n";
   for (const auto& m : a.multipliers) {
     out << "  " << std::setw(12) << m.mu.real() << (m.mu.imag() < 0 ? " - " : " + ")

@@ -5,6 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "apps/number_format.h"
+
 namespace flapbody::app {
 
 double exponentDistanceFloor(const AveragedComparison& c, const periodic::HoverFloquet& f,
@@ -78,7 +80,7 @@ nlohmann::json observedOrdersJson(const std::vector<ObservedOrder>& orders) {
 
 std::string formatObservedOrders(const std::vector<ObservedOrder>& orders) {
   std::ostringstream out;
-  out << std::setprecision(3);
+  out << std::setprecision(kDifferenceDigits);
   out << "\nobserved orders (distance ~ omega^-p; the theorem: p = k at order k)\n";
   for (const ObservedOrder& o : orders) {
     out << "  order " << o.order << " " << o.method << "/" << o.operating_point << ": ";

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "apps/averaging_options.h"
+#include "apps/number_format.h"
 #include "averaging/adapter/higher_order_hover.h"
 #include "plugin/model_structure.h"
 
@@ -193,8 +194,8 @@ nlohmann::json comparisonJson(const std::vector<AveragedComparison>& cs,
 namespace {
 std::string complexText(std::complex<double> z) {
   std::ostringstream o;
-  o << std::setprecision(5) << std::setw(11) << z.real() << (z.imag() < 0 ? " - " : " + ")
-    << std::setw(9) << std::abs(z.imag()) << "i";
+  o << std::setprecision(kTableDigits) << std::setw(11) << z.real()
+    << (z.imag() < 0 ? " - " : " + ") << std::setw(9) << std::abs(z.imag()) << "i";
   return o.str();
 }
 }  // namespace
@@ -203,7 +204,7 @@ std::string formatComparison(const std::vector<AveragedComparison>& cs,
                              const periodic::HoverFloquet& floquet,
                              const std::vector<std::string>& names) {
   std::ostringstream out;
-  out << std::setprecision(5);
+  out << std::setprecision(kTableDigits);
   for (const auto& c : cs) {
     if (!c.not_available.empty()) {
       out << "\norder " << c.order << ", " << c.method << " averaging at " << c.operating_point

@@ -14,7 +14,7 @@
 //   formatSeconds(12.345)                    "12.3"   seconds in a progress line
 //
 // Text streams that print many numbers set their precision once, by purpose: kSummaryDigits,
-// kTableDigits, kRoundTripDigits (never a bare number).
+// kTableDigits, kStudyDigits, kDifferenceDigits, kRoundTripDigits (never a bare number).
 //
 // NaN and infinities are spelled "nan", "inf", "-inf". JSON output never goes through here:
 // nlohmann-json writes every double so that it reads back exactly.
@@ -59,6 +59,10 @@ constexpr int kSummaryDigits = kMessageDigits;
 /// Significant digits of a command's text tables (matrices, eigenvalues, derivatives, sampled
 /// states): five tell modes apart and keep an 8 x 8 matrix within a terminal's width.
 constexpr int kTableDigits = 5;
+/// Significant digits of the frequency study's wide table (one row per factor, many columns).
+constexpr int kStudyDigits = 4;
+/// Significant digits of differences, observed orders and their spreads: how big, not what.
+constexpr int kDifferenceDigits = 3;
 /// Digits of numbers written as text for a program to read back (CSV time series): every double
 /// round-trips with 17.
 constexpr int kRoundTripDigits = 17;

@@ -18,7 +18,9 @@ namespace {
 using flapbody::app::formatComplex;
 using flapbody::app::formatNumber;
 using flapbody::app::formatSeconds;
+using flapbody::app::kDifferenceDigits;
 using flapbody::app::kRoundTripDigits;
+using flapbody::app::kStudyDigits;
 using flapbody::app::kSummaryDigits;
 using flapbody::app::kTableDigits;
 using flapbody::app::NumberUse;
@@ -92,7 +94,8 @@ TEST(NumberFormat, SecondsAreFixedPoint) {
 // A stream set to one of the precision constants prints what formatNumber prints with it: the
 // tables' constants and the formatter agree.
 TEST(NumberFormat, StreamPrecisionConstantsMatchTheFormatter) {
-  for (const int digits : {kSummaryDigits, kTableDigits, kRoundTripDigits})
+  for (const int digits :
+       {kSummaryDigits, kTableDigits, kStudyDigits, kDifferenceDigits, kRoundTripDigits})
     for (const double v : sampleValues())
       EXPECT_EQ(streamed(v, digits), formatNumber(v, digits)) << v << " at " << digits;
 }
